@@ -1,0 +1,1 @@
+"""contactst.cli: the command-line interface (typer)."""

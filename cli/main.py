@@ -1,0 +1,71 @@
+"""The `contactst` command.  Heavy imports (numpy, scikit-fem) happen inside the
+commands, so `contactst --help` is quick."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+import typer
+
+app = typer.Typer(
+    help="Adhesive contact of a rigid sphere on a soft solid with surface tension "
+         "(Xu, Jagota & Hui, Soft Matter 2014). All solver quantities are "
+         "dimensionless: lengths in R, energies per area in mu R, loads in mu R^2.",
+    no_args_is_help=True,
+    add_completion=False,
+)
+
+
+@app.callback()
+def _main() -> None:
+    """contactst command line."""
+
+
+@app.command()
+def solve(
+    s: float = typer.Option(..., "--s", help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000."),
+    phi_max: float = typer.Option(90.0, "--phi-max",
+                                  help="Largest contact-line polar angle on the sphere, degrees "
+                                       "(90 = contact line at the equator, a/R = 1)."),
+    q: float = typer.Option(None, "--mesh-ratio",
+                            help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
+                                 "the contact edge); default: the converged default."),
+    stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
+    as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
+) -> None:
+    """Run the load/unload march for one s and print the equilibrium triads."""
+    from contactst.solver import MeshOptions, SolverOptions, rows, run_march
+    from contactst.solver.equilibrium import ConvergenceError
+
+    if not math.isfinite(s) or s < 0:
+        raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
+    opts = SolverOptions() if q is None else SolverOptions(mesh=MeshOptions(q=q))
+    try:
+        result = run_march(s, phi_max, opts)
+    except (ValueError, ConvergenceError) as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    table = rows(result)[::stride]
+    if as_json:
+        for row in table:
+            typer.echo(json.dumps(row))
+    else:
+        typer.echo(f"# s = sigma/(mu R) = {s:g}; {result.n_dofs} unknowns; "
+                   f"{result.wall_time:.1f} s wall. All columns dimensionless: "
+                   "a/R, d/R, W/(mu R), W/sigma, Gamma/(mu R^3).")
+        typer.echo(f"{'phi[deg]':>9} {'a/R':>9} {'d/R':>10} {'W/muR':>11} {'W/sigma':>10} "
+                   f"{'Gamma':>11} {'newton':>6}")
+        for r in table:
+            ws = "inf" if r["W_over_sigma"] is None else f"{r['W_over_sigma']:.5f}"
+            typer.echo(f"{r['phi_deg']:9.3f} {r['a_over_R']:9.5f} {r['d_over_R']:10.6f} "
+                       f"{r['W_over_muR']:11.5e} {ws:>10} {r['Gamma']:11.4e} "
+                       f"{r['newton_iterations']:6d}")
+    if result.failure:
+        typer.echo(f"march stopped early: {result.failure}", err=True)
+        raise typer.Exit(1)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(app())

@@ -1,0 +1,119 @@
+"""Bulk terms: the axisymmetric mixed neo-Hookean energy, its residual and tangent.
+
+Taylor-Hood P2/P1 triangles.  scikit-fem supplies the elements, quadrature
+and the basis functions at the quadrature points; the kernels below contract
+them with the stress and the tangent for all cells and quadrature points at
+once (one batched matrix product per tangent), so a form is not evaluated once
+per pair of basis functions.
+
+Global unknowns: ``u_r`` at the P2 nodes ``[0, N2)``, ``u_z`` at
+``[N2, 2 N2)``, ``p`` at the vertices ``[2 N2, 2 N2 + Nv)``.  The measure is
+``dV = 2 pi r dr dz`` (reference configuration, total Lagrangian).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from skfem import Basis, ElementTriP1, ElementTriP2, MeshTri
+
+from . import neohooke
+
+QUADRATURE_ORDER = 4
+
+
+class Bulk:
+    """Precomputed basis data of the bulk integrals on one mesh."""
+
+    def __init__(self, mesh: MeshTri, mu: float = 1.0):
+        self.mu = mu
+        ub = Basis(mesh, ElementTriP2(), intorder=QUADRATURE_ORDER)
+        pb = Basis(mesh, ElementTriP1(), intorder=QUADRATURE_ORDER)
+        self.n_nodes = ub.N
+        self.n_vertices = pb.N
+        self.n_dofs = 2 * ub.N + pb.N
+        self.node_coords = ub.doflocs  # (2, N2) reference positions of P2 nodes
+
+        r = ub.global_coordinates().value[0]             # (E, Q)
+        self.dV = 2.0 * np.pi * r * ub.dx                # (E, Q)
+        phi = np.array([b[0].value for b in ub.basis])   # (6, E, Q)
+        dphi = np.array([b[0].grad for b in ub.basis])   # (6, 2, E, Q)
+        self.psi = np.array([b[0].value for b in pb.basis]).transpose(1, 2, 0)  # (E, Q, 3)
+
+        E, Q = r.shape
+        # B[e, q, i, a]: component i of dF for local displacement dof a
+        # (a < 6: u_r of node a, a >= 6: u_z of node a - 6).
+        B = np.zeros((E, Q, 5, 12))
+        B[:, :, 0, :6] = dphi[:, 0].transpose(1, 2, 0)
+        B[:, :, 1, :6] = dphi[:, 1].transpose(1, 2, 0)
+        B[:, :, 4, :6] = (phi / r).transpose(1, 2, 0)
+        B[:, :, 2, 6:] = dphi[:, 0].transpose(1, 2, 0)
+        B[:, :, 3, 6:] = dphi[:, 1].transpose(1, 2, 0)
+        self.B = B
+
+        nd = ub.element_dofs  # (6, E)
+        self.u_dofs = np.vstack([nd, nd + ub.N])          # (12, E)
+        self.p_dofs = pb.element_dofs + 2 * ub.N          # (3, E)
+        self.dofs = np.vstack([self.u_dofs, self.p_dofs])  # (15, E)
+
+    # -- kinematics -----------------------------------------------------------
+    def fields(self, x: np.ndarray):
+        """H = F - I (5, E, Q) and q = p - mu (E, Q) at the quadrature points."""
+        ue = x[self.u_dofs].T                                   # (E, 12)
+        H = np.einsum("eqia,ea->ieq", self.B, ue)
+        q = np.einsum("eqb,be->eq", self.psi, x[self.p_dofs])
+        return H, q
+
+    # -- energy, residual, tangent ---------------------------------------------
+    def stored_energy(self, x: np.ndarray) -> float:
+        """U_E = integral of mu/2 (I1 - 3) dV (at a discrete solution)."""
+        H, _ = self.fields(x)
+        return float(np.sum(neohooke.strain_energy_density(H, self.mu) * self.dV))
+
+    def constraint_energy(self, x: np.ndarray) -> float:
+        """integral of q (J - 1) dV; zero at a discrete solution."""
+        H, q = self.fields(x)
+        return float(np.sum(q * neohooke.volume_change(H) * self.dV))
+
+    def min_jacobian(self, x: np.ndarray) -> float:
+        H, _ = self.fields(x)
+        return float(1.0 + neohooke.volume_change(H).min())
+
+    def residual(self, x: np.ndarray) -> np.ndarray:
+        H, q = self.fields(x)
+        P = neohooke.stress(H, q, self.mu) * self.dV           # (5, E, Q)
+        Ru = np.einsum("ieq,eqia->ea", P, self.B)              # (E, 12)
+        Rp = -np.einsum("eq,eqb->eb", neohooke.volume_change(H) * self.dV, self.psi)
+        R = np.bincount(self.u_dofs.T.ravel(), Ru.ravel(), minlength=self.n_dofs)
+        R += np.bincount(self.p_dofs.T.ravel(), Rp.ravel(), minlength=self.n_dofs)
+        return R
+
+    def local_tangents(self, x: np.ndarray):
+        """Element matrices: K_uu (E, 12, 12) and K_up (E, 12, 3)."""
+        H, q = self.fields(x)
+        A = neohooke.tangent(H, q, self.mu).transpose(2, 3, 0, 1)  # (E, Q, 5, 5)
+        E, Q = q.shape
+        AB = np.matmul(A * self.dV[:, :, None, None], self.B)      # (E, Q, 5, 12)
+        Bt = self.B.transpose(0, 3, 1, 2).reshape(E, 12, Q * 5)
+        Kuu = np.matmul(Bt, AB.reshape(E, Q * 5, 12))
+        dJB = np.einsum("ieq,eqia->eqa", neohooke.cofactor(H), self.B)
+        Kup = -np.einsum("eqa,eqb->eab", dJB * self.dV[:, :, None], self.psi)
+        return Kuu, Kup
+
+    def tangent_entries(self, x: np.ndarray):
+        """(rows, cols, values) of the bulk tangent, without the zero p-p block."""
+        Kuu, Kup = self.local_tangents(x)
+        return self.pattern()[0], self.pattern()[1], self._pack(Kuu, Kup)
+
+    def pattern(self):
+        if not hasattr(self, "_pattern"):
+            u, pd = self.u_dofs.T, self.p_dofs.T                  # (E, 12), (E, 3)
+            rows = [np.repeat(u, 12, axis=1), np.repeat(u, 3, axis=1), np.repeat(pd, 12, axis=1)]
+            cols = [np.tile(u, 12), np.tile(pd, 12), np.tile(u, 3)]
+            self._pattern = (np.hstack(rows).ravel(), np.hstack(cols).ravel())
+        return self._pattern
+
+    @staticmethod
+    def _pack(Kuu, Kup):
+        E = Kuu.shape[0]
+        return np.hstack([Kuu.reshape(E, -1), Kup.reshape(E, -1),
+                          Kup.transpose(0, 2, 1).reshape(E, -1)]).ravel()

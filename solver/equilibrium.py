@@ -1,0 +1,132 @@
+"""Newton's method for one equilibrium state of the gel and the sphere.
+
+Three kinds of state, differing only in the equation that closes the system
+for the sphere's displacement delta:
+
+- ``touch``:  a given free surface node lies on the sphere (gap = 0): the
+              state of the loading step at which that node makes contact;
+- ``load``:   the load on the sphere is prescribed, P = P0 (P0 = 0 is the
+              unloaded state of the paper's step 3);
+- ``fixed``:  delta is prescribed (points on an unloading curve).
+
+Newton uses the consistent tangent and a backtracking line search on the
+residual norm; each linear solve is checked.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .contact import BondedSet, sphere_centre
+from .halfspace import HalfSpace
+from .linalg import LinearSolveError, solve
+
+
+MERIT_FLOOR = 1e-9
+
+
+class ConvergenceError(RuntimeError):
+    pass
+
+
+@dataclass
+class State:
+    x: np.ndarray
+    delta: float
+    load: float        # P = dPi/d(delta), mu R^2
+    iterations: int
+
+
+def _touch_row(hs: HalfSpace, bonds: BondedSet, x: np.ndarray, delta: float, node: int):
+    """Gap of `node` and its gradient with respect to y = (x_free, delta)."""
+    pos = hs.positions(x, np.array([node]))[0]
+    rel = pos - sphere_centre(delta)
+    dist = np.hypot(*rel)
+    g = dist - 1.0
+    nf = bonds.free.size
+    cols, vals = [], []
+    for comp, dof in enumerate((node, node + hs.n_nodes)):
+        j = np.searchsorted(bonds.free, dof)
+        if j < nf and bonds.free[j] == dof:
+            cols.append(j)
+            vals.append(rel[comp] / dist)
+    cols.append(nf)
+    vals.append(rel[1] / dist)  # d(x_z - c_z)/d(delta) = +1
+    row = sp.csr_matrix((vals, (np.zeros(len(cols), dtype=int), cols)), shape=(1, nf + 1))
+    return g, row
+
+
+def _system(hs, bonds, x, delta, mode, node, load, with_matrix=True):
+    R = hs.residual(x)
+    Rr = bonds.Tt @ R
+    P = Rr[-1]
+    if mode == "fixed":
+        b = Rr[:-1]
+    elif mode == "load":
+        b = Rr.copy()
+        b[-1] -= load
+    else:  # touch
+        g, row = _touch_row(hs, bonds, x, delta, node)
+        b = np.concatenate([Rr[:-1], [g]])
+    if not with_matrix:
+        return b, P, None
+    K = hs.tangent(x)
+    Kr = (bonds.Tt @ K @ bonds.T).tocsr()
+    if mode == "fixed":
+        A = Kr[:-1, :-1]
+    elif mode == "load":
+        A = Kr
+    else:
+        A = sp.vstack([Kr[:-1, :], row]).tocsr()
+    return b, P, A
+
+
+def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
+                mode: str, node: int | None = None, delta: float | None = None,
+                load: float = 0.0, xtol: float = 1e-10, max_iter: int = 25,
+                min_jacobian: float = 0.05) -> State:
+    """Equilibrium state from the initial guess (x0, delta0)."""
+    if mode == "fixed":
+        delta0 = float(delta)
+    y = bonds.restrict(x0, delta0)
+    x = bonds.expand(y, x0)
+
+    def unknowns_step(dy):
+        full = dy if mode != "fixed" else np.concatenate([dy, [0.0]])
+        return full
+
+    b, P, A = _system(hs, bonds, x, y[-1], mode, node, load)
+    merit = np.linalg.norm(b)
+    for it in range(1, max_iter + 1):
+        try:
+            dy = unknowns_step(-solve(A, b))
+        except LinearSolveError as err:
+            raise ConvergenceError(f"{mode} state: {err}") from err
+        small = np.max(np.abs(dy)) <= xtol
+        step = 1.0
+        for _ in range(8):
+            y_try = y + step * dy
+            x_try = bonds.expand(y_try, x0)
+            b_try, P_try, _ = _system(hs, bonds, x_try, y_try[-1], mode, node, load,
+                                      with_matrix=False)
+            merit_try = np.linalg.norm(b_try)
+            # Below MERIT_FLOOR the residual is round-off (far-field cells are
+            # large), so only the increment can tell convergence there.
+            if np.isfinite(merit_try) and (small or merit_try < merit or merit_try < MERIT_FLOOR):
+                break
+            step *= 0.5
+        else:
+            raise ConvergenceError(f"{mode} state: line search failed at iteration {it} "
+                                   f"(residual {merit:.2e})")
+        y, x, merit = y_try, x_try, merit_try
+        if small:
+            jmin = hs.bulk.min_jacobian(x)
+            if jmin < min_jacobian:
+                raise ConvergenceError(f"elements nearly inverted (min J = {jmin:.3f})")
+            return State(x=x, delta=float(y[-1]), load=float(P_try), iterations=it)
+        b, P, A = _system(hs, bonds, x, y[-1], mode, node, load)
+    raise ConvergenceError(f"{mode} state: no convergence in {max_iter} Newton iterations "
+                           f"(last step {np.max(np.abs(dy)):.1e}, residual {merit:.1e})")

@@ -1,0 +1,90 @@
+"""The discretised gel: mesh, bulk and surface terms, boundary conditions.
+
+Dimensionless with R = 1 and mu = 1; the surface tension enters as
+s = sigma/(mu R).  The total potential energy of a state x is
+
+    Pi(x) = U_E(x) + s (A_gel(x) - A_gel(0))
+
+(the pressure term integral of p (J - 1) vanishes at a discrete solution).
+Boundary conditions: u_r = 0 on the axis, u = 0 on the far arc r^2 + z^2 = L^2,
+top surface free (surface tension only) except where bonded to the sphere.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from skfem import MeshTri
+
+from .assembly import Pattern
+from .bulk import Bulk
+from .mesh import MeshOptions, graded_halfspace
+from .surface import Surface
+
+
+class HalfSpace:
+    def __init__(self, s: float, mesh_options: MeshOptions = MeshOptions()):
+        self.s = float(s)
+        self.mesh_options = mesh_options
+        points, tri, far_vertices, self.domain_radius = graded_halfspace(mesh_options, s)
+        self.mesh = MeshTri(points, tri)
+        self.bulk = Bulk(self.mesh)
+        self.n_nodes = self.bulk.n_nodes
+        self.n_dofs = self.bulk.n_dofs
+        X = self.bulk.node_coords
+        self.X = X
+        nv = self.mesh.p.shape[1]
+
+        facets = self.mesh.facets                      # (2, Nf) vertex pairs
+        on_top = (points[1, facets[0]] == 0) & (points[1, facets[1]] == 0)
+        f_top = np.nonzero(on_top)[0]
+        left = np.where(points[0, facets[0, f_top]] < points[0, facets[1, f_top]],
+                        facets[0, f_top], facets[1, f_top])
+        right = np.where(left == facets[0, f_top], facets[1, f_top], facets[0, f_top])
+        order = np.argsort(points[0, left])
+        edges = np.column_stack([left, nv + f_top, right])[order]
+        self.surface = Surface(edges, X, self.n_nodes)
+        # Surface nodes in the order the contact line meets them.
+        self.surface_nodes = np.concatenate([edges[:, :2].ravel(), edges[-1:, 2]])
+
+        far = set(far_vertices.tolist())
+        on_far = np.array([a in far and b in far for a, b in facets.T])
+        far_nodes = np.unique(np.concatenate([far_vertices, nv + np.nonzero(on_far)[0]]))
+        axis_nodes = np.nonzero(X[0] == 0.0)[0]
+        self.fixed_dofs = np.unique(np.concatenate([axis_nodes, far_nodes, far_nodes + self.n_nodes]))
+
+        rb, cb = self.bulk.pattern()
+        rs, cs = self.surface.pattern()
+        self._n_bulk_entries = rb.size
+        self.pattern = Pattern(np.concatenate([rb, rs]), np.concatenate([cb, cs]), self.n_dofs)
+
+    # -- state ----------------------------------------------------------------
+    def reference_state(self) -> np.ndarray:
+        """Stress-free state: u = 0 and pressure p = mu (q = p - mu = 0)."""
+        return np.zeros(self.n_dofs)
+
+    def positions(self, x: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """Current (r, z) of P2 nodes, shape (len(nodes), 2)."""
+        return np.column_stack([self.X[0, nodes] + x[nodes],
+                                self.X[1, nodes] + x[nodes + self.n_nodes]])
+
+    # -- energy and its derivatives ----------------------------------------------
+    def stored_energy(self, x: np.ndarray) -> float:
+        return self.bulk.stored_energy(x)
+
+    def area_change(self, x: np.ndarray) -> float:
+        return self.surface.area_change(x)
+
+    def energy(self, x: np.ndarray) -> float:
+        """Gamma of a state: U_E + s (A_gel - A_gel,0)."""
+        return self.stored_energy(x) + self.s * self.area_change(x)
+
+    def residual(self, x: np.ndarray) -> np.ndarray:
+        R = self.bulk.residual(x)
+        if self.s:
+            R += self.s * self.surface.area_gradient(x, self.n_dofs)
+        return R
+
+    def tangent(self, x: np.ndarray):
+        _, _, vb = self.bulk.tangent_entries(x)
+        vs = self.s * self.surface.local_hessians(x).ravel()
+        return self.pattern.csr(np.concatenate([vb, vs]))

@@ -1,0 +1,239 @@
+"""The load/unload march of the paper, one s = sigma/(mu R) at a time.
+
+With surface tension on and the surface flat (an equilibrium), the sphere is
+pushed in.  The contact grows one surface node at a time: each loading state is
+solved for the delta at which the next node touches the sphere (so contact
+grows continuously, not by a guessed indentation), and the node is bonded
+where it touched (no slip).  At every contact size the sphere is then unloaded
+at fixed contact to zero load, delta being an unknown of that solve.  Per
+contact size:
+
+    Gamma_work   = int P_load d(delta) + int P_unload d(delta)   (eq 10)
+    Gamma_energy = U_E + s (A_gel - A_gel,0)     of the unloaded state,
+
+and G = dGamma/dA (eq 11) with A = 2 pi (1 - cos phi) the contact area on the
+sphere, phi the contact line's polar angle.  Equilibrium W = G makes every
+contact size a triad (a/R, W/(mu R), W/sigma), (d/R, W/(mu R), W/sigma).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, asdict
+
+import numpy as np
+
+from .contact import BondedSet, polar_angle, sphere_centre
+from .equilibrium import ConvergenceError, State, solve_state
+from .halfspace import HalfSpace
+from .mesh import MeshOptions
+from .release_rate import energy_release_rate
+
+MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Options of one march (defaults are the mesh-converged ones of README).
+
+    a_seed:       surface nodes within r <= a_seed start bonded on the sphere
+                  at their own radius (linear theory of an incompressible
+                  solid: no radial displacement); 0 starts from the single
+                  node on the axis.
+    unload_samples: interior points on each unloading curve; the unloading
+                  work is integrated over them (>= 1: Simpson's rule).
+    profile_radius: surface profiles are kept for r <= profile_radius R.
+    """
+
+    mesh: MeshOptions = MeshOptions()
+    a_seed: float = 0.01
+    unload_samples: int = 1
+    xtol: float = 1e-10
+    max_newton: int = 25
+    profile_radius: float = 4.0
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["mesh"] = self.mesh.as_dict()
+        return d
+
+
+@dataclass
+class MarchResult:
+    s: float
+    phi: np.ndarray            # contact-line polar angle on the sphere, rad
+    a_over_R: np.ndarray
+    area: np.ndarray           # contact area on the sphere / R^2
+    d_over_R: np.ndarray       # depth of the sphere's lowest point, unloaded
+    gamma_energy: np.ndarray   # Gamma from the stored energy, mu R^3
+    gamma_work: np.ndarray     # Gamma from the load/unload work, mu R^3
+    G: np.ndarray              # dGamma/dA = W/(mu R) at equilibrium
+    load_delta: np.ndarray     # delta on the loading curve at each contact size
+    load_P: np.ndarray         # P on the loading curve, mu R^2
+    unload_delta: np.ndarray   # (n, unload_samples + 2): from loaded to unloaded
+    unload_P: np.ndarray
+    profiles_r: np.ndarray     # (n, m) unloaded surface profile, current r
+    profiles_z: np.ndarray
+    newton_iterations: np.ndarray  # per contact size: load + unload solves
+    n_dofs: int
+    options: dict
+    wall_time: float
+    failure: str | None = None
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def W_over_muR(self) -> np.ndarray:
+        return self.G
+
+    @property
+    def W_over_sigma(self) -> np.ndarray:
+        with np.errstate(divide="ignore"):
+            return self.G / self.s if self.s > 0 else np.full_like(self.G, np.inf)
+
+
+def validate(s: float, phi_max_deg: float) -> None:
+    if not np.isfinite(s) or s < 0:
+        raise ValueError(f"s = sigma/(mu R) must be a finite number >= 0, got {s}")
+    if s > 1e3:
+        raise ValueError(f"s = {s} is beyond the supported range [0, 1000]")
+    if not np.isfinite(phi_max_deg) or not 0 < phi_max_deg <= MAX_PHI_DEG:
+        raise ValueError(f"largest contact angle phi must be in (0, {MAX_PHI_DEG}] degrees "
+                         f"(a/R <= 1), got {phi_max_deg}")
+
+
+def _extrapolate(history: list, t_next: float):
+    """Predict (x, delta) at parameter t_next from the last two states."""
+    if len(history) == 1:
+        return history[-1][1].x.copy(), history[-1][1].delta
+    (t0, s0), (t1, s1) = history[-2], history[-1]
+    w = (t_next - t1) / (t1 - t0)
+    return s1.x + w * (s1.x - s0.x), s1.delta + w * (s1.delta - s0.delta)
+
+
+def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
+              options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
+    """March the contact from the seed to the contact angle phi_max_deg."""
+    validate(s, phi_max_deg)
+    t_start = time.perf_counter()
+    hs = HalfSpace(s, options.mesh)
+    bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
+    nodes = hs.surface_nodes
+    Xr = hs.X[0, nodes]
+    if options.a_seed >= 0.5:
+        raise ValueError("a_seed must be < 0.5 R")
+    seed = nodes[Xr <= max(options.a_seed, 0.0)]
+    bonds.bond(seed, np.column_stack([hs.X[0, seed], -np.sqrt(1 - hs.X[0, seed] ** 2)]))
+    k = seed.size
+    profile_nodes = nodes[Xr <= options.profile_radius]
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton)
+
+    rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
+                               "pr", "pz", "it")}
+    failure = None
+    x_ref = hs.reference_state()
+    # The seed is bonded without a loading history: its first state's energy
+    # stands in for the work done to reach it (zero when a_seed = 0).
+    load_hist: list = []
+    unload_hist: list = []
+    w_load = None
+    prev_load: State | None = None
+    phi_max = np.radians(phi_max_deg)
+    while k < nodes.size:
+        node = nodes[k]
+        t_next = np.log(hs.X[0, node])
+        try:
+            if load_hist:
+                xg, dg = _extrapolate(load_hist, t_next)
+            else:
+                xg, dg = x_ref, 0.75 * hs.X[0, node] ** 2
+            loaded = solve_state(hs, bonds, xg, dg, mode="touch", node=node, **solve_kw)
+            pos = hs.positions(loaded.x, np.array([node]))[0]
+            offset = pos - sphere_centre(loaded.delta)
+            phi = polar_angle(offset)
+            if phi > phi_max:
+                break
+            if w_load is None:
+                w_load = hs.energy(loaded.x)
+            else:
+                w_load += 0.5 * (prev_load.load + loaded.load) * (loaded.delta - prev_load.delta)
+            bonds.bond(node, offset)
+            if unload_hist:
+                xu, du = _extrapolate(unload_hist, t_next)
+            else:
+                xu, du = loaded.x, loaded.delta
+            unloaded = solve_state(hs, bonds, xu, du, mode="load", load=0.0, **solve_kw)
+            _check_no_penetration(hs, unloaded, nodes[k + 1:])
+            # Unloading curve at fixed contact, loaded -> unloaded.
+            ns = options.unload_samples
+            deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
+            loads = [loaded.load]
+            its = loaded.iterations + unloaded.iterations
+            for j, dj in enumerate(deltas[1:-1], start=1):
+                w = j / (ns + 1)
+                xs = (1 - w) * loaded.x + w * unloaded.x
+                st = solve_state(hs, bonds, xs, dj, mode="fixed", delta=dj, **solve_kw)
+                loads.append(st.load)
+                its += st.iterations
+            loads.append(0.0)
+            w_unload = _integrate(deltas, np.asarray(loads))
+        except ConvergenceError as err:
+            failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
+            break
+        pr = hs.positions(unloaded.x, profile_nodes)
+        rec["phi"].append(phi)
+        rec["a"].append(offset[0])
+        rec["area"].append(2 * np.pi * (1 - np.cos(phi)))
+        rec["d"].append(unloaded.delta)
+        rec["ge"].append(hs.energy(unloaded.x))
+        rec["gw"].append(w_load + w_unload)
+        rec["ld"].append(loaded.delta)
+        rec["lp"].append(loaded.load)
+        rec["ud"].append(deltas)
+        rec["up"].append(loads)
+        rec["pr"].append(pr[:, 0])
+        rec["pz"].append(pr[:, 1])
+        rec["it"].append(its)
+        load_hist = (load_hist + [(t_next, loaded)])[-2:]
+        unload_hist = (unload_hist + [(t_next, unloaded)])[-2:]
+        prev_load = loaded
+        if progress is not None:
+            progress(np.degrees(phi), phi_max_deg)
+        k += 1
+
+    n = len(rec["phi"])
+    if n == 0:
+        raise ConvergenceError(failure or "the first contact step did not converge")
+    arr = {key: np.asarray(v, dtype=float) for key, v in rec.items()}
+    if n >= 9:
+        G = energy_release_rate(arr["area"], arr["ge"])
+    else:
+        G = np.full(n, np.nan)
+        failure = failure or f"only {n} contact sizes reached: too few to compute G"
+    return MarchResult(
+        s=float(s), phi=arr["phi"], a_over_R=arr["a"], area=arr["area"], d_over_R=arr["d"],
+        gamma_energy=arr["ge"], gamma_work=arr["gw"], G=G,
+        load_delta=arr["ld"], load_P=arr["lp"],
+        unload_delta=arr["ud"].reshape(n, -1), unload_P=arr["up"].reshape(n, -1),
+        profiles_r=arr["pr"].reshape(n, -1), profiles_z=arr["pz"].reshape(n, -1),
+        newton_iterations=arr["it"].astype(int), n_dofs=hs.n_dofs,
+        options=options.as_dict() | {"domain_radius": hs.domain_radius},
+        wall_time=time.perf_counter() - t_start, failure=failure)
+
+
+def _integrate(x: np.ndarray, y: np.ndarray) -> float:
+    """int y dx over equally spaced samples: Simpson where the count allows."""
+    n = x.size
+    h = (x[-1] - x[0]) / (n - 1)
+    if n % 2 == 1:
+        w = np.ones(n)
+        w[1:-1:2], w[2:-1:2] = 4, 2
+        return float(h / 3 * np.dot(w, y))
+    return float(np.trapezoid(y, x))
+
+
+def _check_no_penetration(hs: HalfSpace, state: State, free_nodes: np.ndarray) -> None:
+    ahead = free_nodes[:40]
+    pos = hs.positions(state.x, ahead)
+    gaps = np.hypot(pos[:, 0], pos[:, 1] - sphere_centre(state.delta)[1]) - 1.0
+    if gaps.size and gaps.min() < -1e-6:
+        raise ConvergenceError(f"a free surface node penetrates the sphere (gap {gaps.min():.2e} R)")

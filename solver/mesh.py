@@ -1,0 +1,126 @@
+"""Self-similar graded mesh of the axisymmetric half-space.
+
+The gel occupies the quarter disc ``r >= 0, z <= 0, r^2 + z^2 <= L^2`` of the
+(r, z) half-plane, its free surface on ``z = 0``.  The mesh is built from rings
+(arcs ``rho = rho_i`` from the surface to the axis) whose radii grow
+geometrically, ``rho_{i+1} = q rho_i``, and from the same graded set of polar
+angles on every ring, so each ring of the fine zone is a scaled copy of the
+previous one.  Why: the contact line travels along the surface from tiny
+contacts to a = R; on such a mesh the element size at the contact edge is the
+same fraction of a at every contact size, so the discretisation error is the
+same at every step and the energy release rate G = dGamma/dA comes out smooth.
+Angles are finest at the surface (square elements there) and coarsen towards
+the axis, where the field is smooth.  Past ``r_fine`` the radial ratio grows to
+``q_far`` and the angles relax to a uniform spacing, which makes a far boundary
+at thousands of sphere radii cheap.
+
+Inside the innermost ring a fan of triangles meets the origin; the contact
+march starts outside it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, asdict
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class MeshOptions:
+    """Parameters of the graded mesh (lengths in units of the sphere radius R).
+
+    q:        ratio of consecutive ring radii in the fine zone; the element
+              size at the contact edge is about (q - 1) a.
+    r_inner:  radius of the innermost ring (the fan of triangles is inside).
+    r_fine:   outer radius of the self-similar fine zone.
+    domain_radius: radius L of the domain; None picks max(200, 50 s) R so the
+              far boundary sits well beyond the elastocapillary length s R.
+    q_far:    largest ratio of ring radii in the far field.
+    angle_growth: ratio of consecutive angular divisions, surface to axis.
+    """
+
+    q: float = 1.03
+    r_inner: float = 2e-3
+    r_fine: float = 1.6
+    domain_radius: float | None = None
+    q_far: float = 1.3
+    angle_growth: float = 1.25
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    def resolved_domain_radius(self, s: float) -> float:
+        if self.domain_radius is not None:
+            return float(self.domain_radius)
+        return float(max(200.0, 50.0 * s))
+
+
+def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
+    """Radii of the rings: geometric with ratio q up to r_fine, then a ratio
+    that grows smoothly to q_far, the last ring exactly at L."""
+    if not opts.q > 1.0:
+        raise ValueError(f"mesh ratio q must be > 1, got {opts.q}")
+    if not 0 < opts.r_inner < opts.r_fine < L:
+        raise ValueError("need 0 < r_inner < r_fine < domain radius")
+    n_fine = int(np.ceil(np.log(opts.r_fine / opts.r_inner) / np.log(opts.q)))
+    rho = list(opts.r_inner * opts.q ** np.arange(n_fine + 1))
+    ratio = opts.q
+    while rho[-1] * ratio < L:
+        ratio = min(opts.q_far, ratio * 1.08)
+        rho.append(rho[-1] * ratio)
+    if L / rho[-1] < 1 + 0.3 * (ratio - 1):
+        rho[-1] = L
+    else:
+        rho.append(L)
+    return np.asarray(rho)
+
+
+def surface_angles(opts: MeshOptions) -> np.ndarray:
+    """Polar angles (0 at the surface, pi/2 on the axis) of the ring nodes,
+    first division (q - 1) so surface elements are square."""
+    d0, g = opts.q - 1.0, opts.angle_growth
+    m = int(np.ceil(np.log(1 + 0.5 * np.pi * (g - 1) / d0) / np.log(g)))
+    steps = d0 * g ** np.arange(m)
+    theta = np.concatenate([[0.0], np.cumsum(steps)])
+    return theta * (0.5 * np.pi / theta[-1])
+
+
+def graded_halfspace(opts: MeshOptions, s: float = 0.0):
+    """Points (2, N) and triangles (3, M) of the graded half-space mesh, plus
+    the indices of the nodes on the far boundary."""
+    L = opts.resolved_domain_radius(s)
+    rho = ring_radii(opts, L)
+    theta_graded = surface_angles(opts)
+    m = theta_graded.size - 1
+    theta_uniform = np.linspace(0.0, 0.5 * np.pi, m + 1)
+
+    # Past the fine zone the angles relax to uniform over one decade of radius.
+    w = np.clip(np.log(rho / opts.r_fine) / np.log(10.0), 0.0, 1.0)
+    theta = (1 - w)[:, None] * theta_graded[None, :] + w[:, None] * theta_uniform[None, :]
+
+    r = rho[:, None] * np.cos(theta)
+    z = -rho[:, None] * np.sin(theta)
+    r[:, -1] = 0.0  # exactly on the axis
+    z[:, 0] = 0.0   # exactly on the surface
+    points = np.vstack([np.zeros((1, 2)), np.column_stack([r.ravel(), z.ravel()])]).T
+
+    def node(i, j):
+        return 1 + i * (m + 1) + j
+
+    j = np.arange(m)
+    fan = np.vstack([np.zeros(m, dtype=int), node(0, j), node(0, j + 1)])
+    ii, jj = np.meshgrid(np.arange(rho.size - 1), j, indexing="ij")
+    ii, jj = ii.ravel(), jj.ravel()
+    # One diagonal direction everywhere keeps every ring a copy of the last.
+    lower = np.vstack([node(ii, jj), node(ii + 1, jj), node(ii + 1, jj + 1)])
+    upper = np.vstack([node(ii, jj), node(ii + 1, jj + 1), node(ii, jj + 1)])
+    tri = np.hstack([fan, lower, upper])
+
+    # Counter-clockwise orientation in the (r, z) plane.
+    p0, p1, p2 = (points[:, tri[k]] for k in range(3))
+    area2 = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0])
+    flip = area2 < 0
+    tri[1, flip], tri[2, flip] = tri[2, flip].copy(), tri[1, flip].copy()
+
+    far_nodes = node(rho.size - 1, np.arange(m + 1))
+    return points, tri, far_nodes, L
