@@ -22,10 +22,11 @@ import scipy.sparse as sp
 
 from .contact import BondedSet, sphere_centre
 from .halfspace import HalfSpace
-from .linalg import LinearSolveError, solve
+from .linalg import Factorization, LinearSolveError
 
 
 MERIT_FLOOR = 1e-9
+CHORD_CONTRACTION = 0.2
 
 
 class ConvergenceError(RuntimeError):
@@ -38,6 +39,7 @@ class State:
     delta: float
     load: float        # P = dPi/d(delta), mu R^2
     iterations: int
+    factorizations: int = 0
 
 
 def _touch_row(hs: HalfSpace, bonds: BondedSet, x: np.ndarray, delta: float, node: int):
@@ -59,59 +61,67 @@ def _touch_row(hs: HalfSpace, bonds: BondedSet, x: np.ndarray, delta: float, nod
     return g, row
 
 
-def _system(hs, bonds, x, delta, mode, node, load, with_matrix=True):
-    R = hs.residual(x)
-    Rr = bonds.Tt @ R
+def _rhs(hs, bonds, x, delta, mode, node, load):
+    """Residual of the closed system and the load P on the sphere."""
+    Rr = bonds.Tt @ hs.residual(x)
     P = Rr[-1]
     if mode == "fixed":
-        b = Rr[:-1]
-    elif mode == "load":
+        return Rr[:-1], P
+    if mode == "load":
         b = Rr.copy()
         b[-1] -= load
-    else:  # touch
-        g, row = _touch_row(hs, bonds, x, delta, node)
-        b = np.concatenate([Rr[:-1], [g]])
-    if not with_matrix:
-        return b, P, None
-    K = hs.tangent(x)
-    Kr = (bonds.Tt @ K @ bonds.T).tocsr()
+        return b, P
+    g, _ = _touch_row(hs, bonds, x, delta, node)
+    return np.concatenate([Rr[:-1], [g]]), P
+
+
+def _matrix(hs, bonds, x, delta, mode, node):
+    Kr = (bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr()
     if mode == "fixed":
-        A = Kr[:-1, :-1]
-    elif mode == "load":
-        A = Kr
-    else:
-        A = sp.vstack([Kr[:-1, :], row]).tocsr()
-    return b, P, A
+        return Kr[:-1, :-1]
+    if mode == "load":
+        return Kr
+    _, row = _touch_row(hs, bonds, x, delta, node)
+    return sp.vstack([Kr[:-1, :], row]).tocsr()
 
 
 def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
                 mode: str, node: int | None = None, delta: float | None = None,
-                load: float = 0.0, xtol: float = 1e-10, max_iter: int = 25,
+                load: float = 0.0, xtol: float = 1e-10, max_iter: int = 40,
                 min_jacobian: float = 0.05) -> State:
-    """Equilibrium state from the initial guess (x0, delta0)."""
+    """Equilibrium state from the initial guess (x0, delta0).
+
+    Newton with a factorisation that is kept while it contracts the residual
+    by at least CHORD_CONTRACTION per step (chord steps cost one residual and
+    one back-substitution) and refreshed otherwise; fresh Newton steps get a
+    backtracking line search on the residual norm.
+    """
     if mode == "fixed":
         delta0 = float(delta)
     y = bonds.restrict(x0, delta0)
     x = bonds.expand(y, x0)
-
-    def unknowns_step(dy):
-        full = dy if mode != "fixed" else np.concatenate([dy, [0.0]])
-        return full
-
-    b, P, A = _system(hs, bonds, x, y[-1], mode, node, load)
+    b, P = _rhs(hs, bonds, x, y[-1], mode, node, load)
     merit = np.linalg.norm(b)
+    fac, fresh, n_fact = None, False, 0
     for it in range(1, max_iter + 1):
+        if fac is None:
+            try:
+                fac = Factorization(_matrix(hs, bonds, x, y[-1], mode, node))
+            except LinearSolveError as err:
+                raise ConvergenceError(f"{mode} state: {err}") from err
+            fresh, n_fact = True, n_fact + 1
         try:
-            dy = unknowns_step(-solve(A, b))
+            dy = -fac.solve(b)
         except LinearSolveError as err:
             raise ConvergenceError(f"{mode} state: {err}") from err
+        if mode == "fixed":
+            dy = np.concatenate([dy, [0.0]])
         small = np.max(np.abs(dy)) <= xtol
         step = 1.0
-        for _ in range(8):
+        for _ in range(8 if fresh else 1):
             y_try = y + step * dy
             x_try = bonds.expand(y_try, x0)
-            b_try, P_try, _ = _system(hs, bonds, x_try, y_try[-1], mode, node, load,
-                                      with_matrix=False)
+            b_try, P_try = _rhs(hs, bonds, x_try, y_try[-1], mode, node, load)
             merit_try = np.linalg.norm(b_try)
             # Below MERIT_FLOOR the residual is round-off (far-field cells are
             # large), so only the increment can tell convergence there.
@@ -119,14 +129,21 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
                 break
             step *= 0.5
         else:
-            raise ConvergenceError(f"{mode} state: line search failed at iteration {it} "
-                                   f"(residual {merit:.2e})")
-        y, x, merit = y_try, x_try, merit_try
+            if fresh:
+                raise ConvergenceError(f"{mode} state: line search failed at iteration {it} "
+                                       f"(residual {merit:.2e})")
+            fac = None  # a chord step that does not descend: refresh and retry
+            continue
+        contraction = merit_try / merit if merit > 0 else 0.0
+        y, x, b, P, merit = y_try, x_try, b_try, P_try, merit_try
         if small:
             jmin = hs.bulk.min_jacobian(x)
             if jmin < min_jacobian:
                 raise ConvergenceError(f"elements nearly inverted (min J = {jmin:.3f})")
-            return State(x=x, delta=float(y[-1]), load=float(P_try), iterations=it)
-        b, P, A = _system(hs, bonds, x, y[-1], mode, node, load)
+            return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,
+                         factorizations=n_fact)
+        fresh = False
+        if contraction > CHORD_CONTRACTION and merit > MERIT_FLOOR:
+            fac = None
     raise ConvergenceError(f"{mode} state: no convergence in {max_iter} Newton iterations "
                            f"(last step {np.max(np.abs(dy)):.1e}, residual {merit:.1e})")

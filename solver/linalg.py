@@ -1,7 +1,10 @@
 """The sparse direct solver behind one small interface.
 
-SuperLU (scipy) factorises the saddle-point tangent; every solve's relative
-residual is checked, so a bad pivot cannot hand Newton a wrong step silently.
+SuperLU (scipy) factorises the saddle-point tangent once; the factorisation
+is then reused for as many right-hand sides as Newton wants (chord steps).
+Every solve's relative residual is checked against the matrix it was asked
+about, with iterative refinement, so a bad pivot or a stale factorisation
+cannot hand Newton a wrong step silently.
 """
 
 from __future__ import annotations
@@ -15,21 +18,31 @@ class LinearSolveError(RuntimeError):
     pass
 
 
-def solve(A: sp.spmatrix, b: np.ndarray, rtol: float = 1e-8) -> np.ndarray:
-    A = A.tocsc()
-    try:
-        lu = spla.splu(A, permc_spec="COLAMD", options={"SymmetricMode": False})
-    except RuntimeError as err:  # "Factor is exactly singular"
-        raise LinearSolveError(f"singular tangent: {err}") from err
-    x = lu.solve(b)
-    r = A @ x - b
-    nb = np.linalg.norm(b)
-    if nb > 0 and np.linalg.norm(r) > rtol * nb:
-        x += lu.solve(r * -1.0)  # one step of iterative refinement
-        r = A @ x - b
-        if np.linalg.norm(r) > rtol * nb:
-            raise LinearSolveError(
-                f"linear solve residual {np.linalg.norm(r) / nb:.1e} > {rtol:.0e}")
-    if not np.all(np.isfinite(x)):
-        raise LinearSolveError("non-finite solution of the linear system")
-    return x
+class Factorization:
+    def __init__(self, A: sp.spmatrix):
+        self.A = A.tocsc()
+        try:
+            self.lu = spla.splu(self.A, permc_spec="COLAMD")
+        except RuntimeError as err:  # "Factor is exactly singular"
+            raise LinearSolveError(f"singular tangent: {err}") from err
+
+    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+        x = self.lu.solve(b)
+        nb = np.linalg.norm(b)
+        for _ in range(refinements):
+            r = self.A @ x - b
+            if not nb or np.linalg.norm(r) <= rtol * nb:
+                break
+            x -= self.lu.solve(r)
+        else:
+            r = self.A @ x - b
+            if nb and np.linalg.norm(r) > rtol * nb:
+                raise LinearSolveError(
+                    f"linear solve residual {np.linalg.norm(r) / nb:.1e} > {rtol:.0e}")
+        if not np.all(np.isfinite(x)):
+            raise LinearSolveError("non-finite solution of the linear system")
+        return x
+
+
+def solve(A: sp.spmatrix, b: np.ndarray, rtol: float = 1e-6) -> np.ndarray:
+    return Factorization(A).solve(b, rtol)

@@ -145,7 +145,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             if load_hist:
                 xg, dg = _extrapolate(load_hist, t_next)
             else:
-                xg, dg = x_ref, 0.75 * hs.X[0, node] ** 2
+                xg, dg = _seed_guess(hs, hs.X[0, node])
             loaded = solve_state(hs, bonds, xg, dg, mode="touch", node=node, **solve_kw)
             pos = hs.positions(loaded.x, np.array([node]))[0]
             offset = pos - sphere_centre(loaded.delta)
@@ -218,6 +218,19 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         newton_iterations=arr["it"].astype(int), n_dofs=hs.n_dofs,
         options=options.as_dict() | {"domain_radius": hs.domain_radius},
         wall_time=time.perf_counter() - t_start, failure=failure)
+
+
+def _seed_guess(hs: HalfSpace, a: float):
+    """First guess of the first loading state: the sphere at the depth where
+    the node at r = a touches it, and every node within distance a of the
+    origin lowered onto the sphere's shape as a function of that distance,
+    so the first Newton step starts from a smooth, uninverted field."""
+    delta = 1.0 - np.sqrt(1.0 - a * a)
+    rho = np.hypot(hs.X[0], hs.X[1])
+    x = hs.reference_state()
+    inside = rho < a
+    x[hs.n_nodes + np.nonzero(inside)[0]] = (1.0 - delta) - np.sqrt(1.0 - rho[inside] ** 2)
+    return x, delta
 
 
 def _integrate(x: np.ndarray, y: np.ndarray) -> float:

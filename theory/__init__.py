@@ -1,0 +1,11 @@
+"""contactst.theory: the closed-form limits (Xu, Jagota & Hui 2014), plain functions.
+
+All arguments and results are dimensionless: w = W_ad/(mu R), s = sigma/(mu R),
+lengths over R.
+"""
+
+from .closed_forms import (jkr_contact_radius, jkr_depth, jkr_depth_from_w, jkr_work,
+                           liquid_contact_radius, liquid_depth, style_depth, style_contact_radius)
+
+__all__ = ["jkr_contact_radius", "jkr_depth", "jkr_depth_from_w", "jkr_work",
+           "liquid_contact_radius", "liquid_depth", "style_depth", "style_contact_radius"]

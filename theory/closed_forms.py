@@ -1,0 +1,64 @@
+"""Closed forms of the sphere-on-soft-solid adhesion problem.
+
+Equation numbers are those of Xu, Jagota & Hui, Soft Matter 10, 4625 (2014).
+Incompressible solid: K = 16 mu/3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import brentq
+
+
+def jkr_contact_radius(w):
+    """JKR at zero load, eq (1): (a/R)^3 = 6 pi W/(K R) = (9 pi/8) w."""
+    return np.cbrt(9 * np.pi / 8 * np.asarray(w, float))
+
+
+def jkr_work(a):
+    """Inverse of eq (1): w = W/(mu R) = 8 (a/R)^3/(9 pi)."""
+    return 8 * np.asarray(a, float) ** 3 / (9 * np.pi)
+
+
+def jkr_depth(a):
+    """JKR at zero load: d/R = (a/R)^2/3."""
+    return np.asarray(a, float) ** 2 / 3
+
+
+def jkr_depth_from_w(w):
+    """JKR at zero load, eq (2): d/R = (2 pi W/(sqrt(3) K R))^(2/3)
+    = (sqrt(3) pi w/8)^(2/3) = 0.7735 w^(2/3)."""
+    return (np.sqrt(3) * np.pi / 8 * np.asarray(w, float)) ** (2 / 3)
+
+
+def liquid_depth(w_over_sigma):
+    """Liquid limit s -> infinity, eq (7): d/R = W/sigma."""
+    return np.asarray(w_over_sigma, float)
+
+
+def liquid_contact_radius(w_over_sigma):
+    """Liquid limit, eq (8): a/R = sqrt(1 - (W/sigma - 1)^2), W/sigma <= 2."""
+    x = np.asarray(w_over_sigma, float)
+    if np.any(x > 2) or np.any(x < 0):
+        raise ValueError("eq (8) holds for 0 <= W/sigma <= 2 only")
+    return np.sqrt(1 - (x - 1) ** 2)
+
+
+def style_depth(w, s):
+    """Style et al.'s approximation, eq (12), solved for dbar = d/R:
+    (16/sqrt 3) dbar^(3/2) + 2 pi s dbar - 2 pi w = 0 (one positive root)."""
+    w, s = float(w), float(s)
+    if w < 0 or s < 0:
+        raise ValueError("w and s must be >= 0")
+    if w == 0:
+        return 0.0
+    f = lambda d: 16 / np.sqrt(3) * d ** 1.5 + 2 * np.pi * s * d - 2 * np.pi * w
+    hi = max(w / s if s > 0 else 0.0, (2 * np.pi * w * np.sqrt(3) / 16) ** (2 / 3)) * 1.01 + 1e-300
+    return brentq(f, 0.0, hi, xtol=1e-15, rtol=1e-13)
+
+
+def style_contact_radius(d, s):
+    """Phenomenological contact radius, eq (13):
+    abar^2 = 2 dbar - dbar^2 + 1/(2 pi s + 1/(dbar + dbar^2))."""
+    d = np.asarray(d, float)
+    return np.sqrt(2 * d - d ** 2 + 1 / (2 * np.pi * s + 1 / (d + d ** 2)))
