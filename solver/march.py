@@ -134,7 +134,6 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     # The seed is bonded without a loading history: its first state's energy
     # stands in for the work done to reach it (zero when a_seed = 0).
     load_hist: list = []
-    unload_hist: list = []
     w_load = None
     prev_load: State | None = None
     phi_max = np.radians(phi_max_deg)
@@ -157,11 +156,11 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             else:
                 w_load += 0.5 * (prev_load.load + loaded.load) * (loaded.delta - prev_load.delta)
             bonds.bond(node, offset)
-            if unload_hist:
-                xu, du = _extrapolate(unload_hist, t_next)
-            else:
-                xu, du = loaded.x, loaded.delta
-            unloaded = solve_state(hs, bonds, xu, du, mode="load", load=0.0, **solve_kw)
+            # From the loaded state: extrapolating earlier unloaded states would
+            # put the new bond where it sat under load while its neighbours sit
+            # unloaded, a kink that inverts cells when s is large.
+            unloaded = solve_state(hs, bonds, loaded.x, loaded.delta, mode="load", load=0.0,
+                                   **solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             # Unloading curve at fixed contact, loaded -> unloaded.
             ns = options.unload_samples
@@ -194,7 +193,6 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         rec["pz"].append(pr[:, 1])
         rec["it"].append(its)
         load_hist = (load_hist + [(t_next, loaded)])[-2:]
-        unload_hist = (unload_hist + [(t_next, unloaded)])[-2:]
         prev_load = loaded
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)

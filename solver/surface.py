@@ -54,11 +54,17 @@ class Surface:
         return float(2 * np.pi * np.sum(rq * tn * WEIGHTS))
 
     def area_change(self, x: np.ndarray) -> float:
-        """A(x) - A(0), computed edge by edge to avoid cancellation on a large
-        domain."""
-        rq, _, tn = self._area_density(self.positions(x))
-        r0, _, t0 = self._area_density(self.X)
-        return float(2 * np.pi * np.sum((rq * tn - r0 * t0) * WEIGHTS))
+        """A(x) - A(0), written in the displacements so that nothing cancels:
+        far out on a large domain x_r |x'| is ~1e6 while its change is ~1e-9."""
+        u = self.positions(x) - self.X
+        r0 = np.einsum("ag,eac->ecg", N, self.X)[:, 0]
+        dr = np.einsum("ag,eac->ecg", N, u)[:, 0]
+        t0 = np.einsum("ag,eac->ecg", DN, self.X)
+        dt = np.einsum("ag,eac->ecg", DN, u)
+        n0 = np.sqrt(np.sum(t0 ** 2, axis=1))
+        n1 = np.sqrt(np.sum((t0 + dt) ** 2, axis=1))
+        dn = (2 * np.sum(t0 * dt, axis=1) + np.sum(dt ** 2, axis=1)) / (n1 + n0)
+        return float(2 * np.pi * np.sum((dr * n1 + r0 * dn) * WEIGHTS))
 
     def area_gradient(self, x: np.ndarray, n_dofs: int) -> np.ndarray:
         rq, t, tn = self._area_density(self.positions(x))

@@ -1,0 +1,32 @@
+import numpy as np
+import pytest
+
+from contactst.solver.mesh import MeshOptions, graded_halfspace, ring_radii
+
+
+def test_mesh_is_valid_and_self_similar():
+    opts = MeshOptions(q=1.05)
+    p, t, far, L = graded_halfspace(opts, s=0.0)
+    a, b, c = (p[:, t[k]] for k in range(3))
+    area2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    assert area2.min() > 0
+    # the cells tile the polygon inscribed in the quarter disc
+    theta = np.arctan2(-p[1, far], p[0, far])
+    polygon = 0.5 * L ** 2 * np.sum(np.sin(np.diff(np.sort(theta))))
+    assert 0.5 * area2.sum() == pytest.approx(polygon, rel=1e-12)
+    rho = ring_radii(opts, L)
+    fine = rho[rho <= opts.r_fine]
+    np.testing.assert_allclose(fine[1:] / fine[:-1], opts.q, rtol=1e-12)
+    assert rho[-1] == L and np.all(np.diff(rho) > 0)
+    assert np.all(p[1] <= 0) and np.all(p[0] >= 0)
+
+
+def test_default_domain_radius_grows_with_s():
+    assert MeshOptions().resolved_domain_radius(100.0) >= 50 * 100.0
+    assert MeshOptions().resolved_domain_radius(0.0) >= 200.0
+
+
+@pytest.mark.parametrize("bad", [dict(q=1.0), dict(q=0.9), dict(r_inner=0.0), dict(r_fine=1e5)])
+def test_bad_mesh_options_are_refused(bad):
+    with pytest.raises(ValueError):
+        graded_halfspace(MeshOptions(**bad), 0.0)
