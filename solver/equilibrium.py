@@ -25,7 +25,6 @@ from .halfspace import HalfSpace
 from .linalg import Factorization, LinearSolveError
 
 
-MERIT_FLOOR = 1e-9
 CHORD_CONTRACTION = 0.2
 
 
@@ -85,6 +84,25 @@ def _matrix(hs, bonds, x, delta, mode, node):
     return sp.vstack([Kr[:-1, :], row]).tocsr()
 
 
+def fixed_contact_tangent(hs: HalfSpace, bonds: BondedSet, state: State):
+    """Rate of the equilibrium path at fixed contact: dx/d(delta) (full
+    vector) and the contact stiffness k = dP/d(delta), from the bordered
+    tangent M = [[K_ff, K_fd], [K_df, K_dd]]: M [v; t] = [0; 1] gives
+    dx_f/d(delta) = v/t and k = 1/t (the Schur complement)."""
+    M = _matrix(hs, bonds, state.x, state.delta, "load", None)
+    rhs = np.zeros(M.shape[0])
+    rhs[-1] = 1.0
+    try:
+        z = Factorization(M).solve(rhs)
+    except LinearSolveError as err:
+        raise ConvergenceError(f"fixed-contact tangent: {err}") from err
+    rate = z / z[-1]
+    dx = np.zeros_like(state.x)
+    dx[bonds.free] = rate[:-1]
+    dx[bonds.nodes + hs.n_nodes] = -1.0
+    return dx, 1.0 / z[-1]
+
+
 def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
                 mode: str, node: int | None = None, delta: float | None = None,
                 load: float = 0.0, xtol: float = 1e-10, max_iter: int = 40,
@@ -102,6 +120,7 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
     x = bonds.expand(y, x0)
     b, P = _rhs(hs, bonds, x, y[-1], mode, node, load)
     merit = np.linalg.norm(b)
+    floor = hs.residual_floor
     fac, fresh, n_fact = None, False, 0
     for it in range(1, max_iter + 1):
         if fac is None:
@@ -116,16 +135,19 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
             raise ConvergenceError(f"{mode} state: {err}") from err
         if mode == "fixed":
             dy = np.concatenate([dy, [0.0]])
-        small = np.max(np.abs(dy)) <= xtol
+        # Converged when the step is below xtol, or when the residual is at
+        # round-off (pressure dofs of the tiny cells near the axis are
+        # determined only to ~1e-9 by a residual of 1e-15).
+        small = np.max(np.abs(dy)) <= xtol or merit < floor
         step = 1.0
         for _ in range(8 if fresh else 1):
             y_try = y + step * dy
             x_try = bonds.expand(y_try, x0)
             b_try, P_try = _rhs(hs, bonds, x_try, y_try[-1], mode, node, load)
             merit_try = np.linalg.norm(b_try)
-            # Below MERIT_FLOOR the residual is round-off (far-field cells are
+            # Below the floor the residual is round-off (far-field cells are
             # large), so only the increment can tell convergence there.
-            if np.isfinite(merit_try) and (small or merit_try < merit or merit_try < MERIT_FLOOR):
+            if np.isfinite(merit_try) and (small or merit_try < merit or merit_try < floor):
                 break
             step *= 0.5
         else:
@@ -143,7 +165,7 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
             return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,
                          factorizations=n_fact)
         fresh = False
-        if contraction > CHORD_CONTRACTION and merit > MERIT_FLOOR:
+        if contraction > CHORD_CONTRACTION and merit > floor:
             fac = None
     raise ConvergenceError(f"{mode} state: no convergence in {max_iter} Newton iterations "
                            f"(last step {np.max(np.abs(dy)):.1e}, residual {merit:.1e})")

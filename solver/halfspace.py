@@ -56,6 +56,12 @@ class HalfSpace:
         rs, cs = self.surface.pattern()
         self._n_bulk_entries = rb.size
         self.pattern = Pattern(np.concatenate([rb, rs]), np.concatenate([cb, cs]), self.n_dofs)
+        # The reference state is an exact equilibrium, so its residual at the
+        # free dofs is pure round-off: the level below which residual norms
+        # carry no information (it grows with s and the domain size).
+        R0 = self.residual(self.reference_state())
+        R0[self.fixed_dofs] = 0.0
+        self.residual_floor = 10.0 * float(np.linalg.norm(R0)) + 1e-15
 
     # -- state ----------------------------------------------------------------
     def reference_state(self) -> np.ndarray:

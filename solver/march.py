@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, asdict
 import numpy as np
 
 from .contact import BondedSet, polar_angle, sphere_centre
-from .equilibrium import ConvergenceError, State, solve_state
+from .equilibrium import ConvergenceError, State, fixed_contact_tangent, solve_state
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
 from .release_rate import energy_release_rate
@@ -144,7 +144,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             if load_hist:
                 xg, dg = _extrapolate(load_hist, t_next)
             else:
-                xg, dg = _seed_guess(hs, hs.X[0, node])
+                xg, dg = _first_touch_guess(hs, bonds, node, solve_kw)
             loaded = solve_state(hs, bonds, xg, dg, mode="touch", node=node, **solve_kw)
             pos = hs.positions(loaded.x, np.array([node]))[0]
             offset = pos - sphere_centre(loaded.delta)
@@ -156,11 +156,15 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             else:
                 w_load += 0.5 * (prev_load.load + loaded.load) * (loaded.delta - prev_load.delta)
             bonds.bond(node, offset)
-            # From the loaded state: extrapolating earlier unloaded states would
-            # put the new bond where it sat under load while its neighbours sit
-            # unloaded, a kink that inverts cells when s is large.
-            unloaded = solve_state(hs, bonds, loaded.x, loaded.delta, mode="load", load=0.0,
-                                   **solve_kw)
+            # Predict the unloaded state along the fixed-contact tangent at the
+            # loaded state (linear unloading).  Extrapolating earlier unloaded
+            # states instead would put the new bond where it sat under load
+            # while its neighbours sit unloaded: a kink that inverts cells
+            # when s is large.
+            dxdd, k_load = fixed_contact_tangent(hs, bonds, loaded)
+            du = loaded.delta - loaded.load / k_load
+            unloaded = solve_state(hs, bonds, loaded.x + (du - loaded.delta) * dxdd, du,
+                                   mode="load", load=0.0, **solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             # Unloading curve at fixed contact, loaded -> unloaded.
             ns = options.unload_samples
@@ -218,17 +222,49 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         wall_time=time.perf_counter() - t_start, failure=failure)
 
 
-def _seed_guess(hs: HalfSpace, a: float):
-    """First guess of the first loading state: the sphere at the depth where
-    the node at r = a touches it, and every node within distance a of the
-    origin lowered onto the sphere's shape as a function of that distance,
-    so the first Newton step starts from a smooth, uninverted field."""
+def _seed_guess(hs: HalfSpace, bonds: BondedSet):
+    """First guess of the first loaded state: the sphere at the depth that
+    puts the rim of the seeded patch (radius a_b) at the level of the flat
+    surface, and every node within distance a_b of the origin lowered onto the
+    sphere's shape as a function of that distance.  The surface kink then sits
+    on a bonded node, which passes the tension to the sphere; a kink on a free
+    node would take a force ~ s a that no cell can resist when s is large."""
+    a = float(np.max(hs.X[0, bonds.nodes]))
     delta = 1.0 - np.sqrt(1.0 - a * a)
     rho = np.hypot(hs.X[0], hs.X[1])
     x = hs.reference_state()
-    inside = rho < a
+    inside = rho <= a
     x[hs.n_nodes + np.nonzero(inside)[0]] = (1.0 - delta) - np.sqrt(1.0 - rho[inside] ** 2)
     return x, delta
+
+
+def _first_touch_guess(hs: HalfSpace, bonds: BondedSet, node: int, solve_kw: dict):
+    """Path-follow the seeded sphere in at fixed contact until `node` is about
+    to touch, with Euler predictors along the fixed-contact tangent; return
+    the predicted touching state.  (With strong surface tension the surface
+    stays flat and the sphere goes much deeper than the seed's cap before the
+    next node touches: too far for Newton to reach in one go.)"""
+    x, delta = _seed_guess(hs, bonds)
+    delta = max(delta, 1e-3 * hs.X[0, node] ** 2)
+    state = solve_state(hs, bonds, x, delta, mode="fixed", delta=delta, **solve_kw)
+    for _ in range(60):
+        dxdd, _ = fixed_contact_tangent(hs, bonds, state)
+        g = _gap_of(hs, state, node)
+        h = 1e-7 * max(state.delta, 1e-12)
+        trial = State(x=state.x + h * dxdd, delta=state.delta + h, load=0.0, iterations=0)
+        rate = (_gap_of(hs, trial, node) - g) / h
+        target = state.delta - g / rate if rate < 0 else np.inf
+        if target <= 2.0 * state.delta:
+            return state.x + (target - state.delta) * dxdd, target
+        d_new = 2.0 * state.delta
+        state = solve_state(hs, bonds, state.x + state.delta * dxdd, d_new, mode="fixed",
+                            delta=d_new, **solve_kw)
+    raise ConvergenceError("the first contact node never touches the sphere")
+
+
+def _gap_of(hs: HalfSpace, state: State, node: int) -> float:
+    pos = hs.positions(state.x, np.array([node]))[0]
+    return float(np.hypot(pos[0], pos[1] - sphere_centre(state.delta)[1]) - 1.0)
 
 
 def _integrate(x: np.ndarray, y: np.ndarray) -> float:

@@ -1,0 +1,53 @@
+"""Short marches on a coarse mesh (fast).  Oracles: JKR at s = 0, the liquid
+limit at large s, and the energy balance work = stored energy.  The coarse mesh
+(q = 1.08) over-estimates W by about 0.45 (q - 1) = 3.6% (README, mesh
+study), so the JKR tolerance here is 5%; the 2% check on the default mesh is
+in test_verification.py (slow)."""
+
+import numpy as np
+import pytest
+
+from contactst.solver import MeshOptions, SolverOptions, rows, run_march
+from contactst.theory import jkr_work, liquid_depth
+
+COARSE = SolverOptions(mesh=MeshOptions(q=1.08), a_seed=0.02)
+
+
+@pytest.fixture(scope="module")
+def jkr_march():
+    return run_march(0.0, 8.0, COARSE)
+
+
+@pytest.fixture(scope="module")
+def liquid_march():
+    return run_march(100.0, 8.0, COARSE)
+
+
+def test_s0_matches_jkr_on_coarse_mesh(jkr_march):
+    r = jkr_march
+    assert r.failure is None and r.phi.size >= 20
+    sel = r.a_over_R > 0.05
+    ratio = r.W_over_muR[sel] / jkr_work(r.a_over_R[sel])
+    assert np.all(np.abs(ratio - 1) < 0.05), ratio
+
+
+def test_work_integral_equals_stored_energy(jkr_march, liquid_march):
+    for r in (jkr_march, liquid_march):
+        sel = r.a_over_R > 0.05  # past the seed, whose energy has no work integral
+        np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
+
+
+def test_large_s_approaches_liquid_limit(liquid_march):
+    r = liquid_march
+    assert r.failure is None
+    d_liquid = liquid_depth(r.W_over_sigma)
+    sel = r.a_over_R > 0.05
+    assert np.all(np.abs(r.d_over_R[sel] / d_liquid[sel] - 1) < 0.04)
+
+
+def test_rows_have_the_query_names(jkr_march):
+    row = rows(jkr_march)[-1]
+    for key in ("a_over_R", "d_over_R", "W_over_muR", "W_over_sigma", "Gamma", "G"):
+        assert key in row
+    assert row["W_over_sigma"] is None  # infinite at s = 0
+    assert all(np.isfinite(v) for k, v in row.items() if k != "W_over_sigma")
