@@ -27,7 +27,7 @@ from .contact import BondedSet, polar_angle, sphere_centre
 from .equilibrium import ConvergenceError, State, fixed_contact_tangent, solve_state
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
-from .release_rate import energy_release_rate
+from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
 
@@ -64,7 +64,10 @@ class MarchResult:
     phi: np.ndarray            # contact-line polar angle on the sphere, rad
     a_over_R: np.ndarray
     area: np.ndarray           # contact area on the sphere / R^2
-    d_over_R: np.ndarray       # depth of the sphere's lowest point, unloaded
+    d_over_R: np.ndarray       # depth of the sphere's lowest point, unloaded (local fit)
+    d_raw: np.ndarray          # the same, node by node (alternates by ~0.5%)
+    d_noise: np.ndarray        # rms relative node-to-node noise of d
+    G_noise: np.ndarray        # rms relative noise of the ln Gamma fit behind G
     gamma_energy: np.ndarray   # Gamma from the stored energy, mu R^3
     gamma_work: np.ndarray     # Gamma from the load/unload work, mu R^3
     G: np.ndarray              # dGamma/dA = W/(mu R) at equilibrium
@@ -75,6 +78,7 @@ class MarchResult:
     profiles_r: np.ndarray     # (n, m) unloaded surface profile, current r
     profiles_z: np.ndarray
     newton_iterations: np.ndarray  # per contact size: load + unload solves
+    factorizations: np.ndarray     # per contact size: LU factorisations
     n_dofs: int
     options: dict
     wall_time: float
@@ -128,7 +132,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton)
 
     rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
-                               "pr", "pz", "it")}
+                               "pr", "pz", "it", "nf")}
     failure = None
     x_ref = hs.reference_state()
     # The seed is bonded without a loading history: its first state's energy
@@ -142,10 +146,11 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         t_next = np.log(hs.X[0, node])
         try:
             if load_hist:
-                xg, dg = _extrapolate(load_hist, t_next)
+                loaded = _touch(hs, bonds, node, prev_load, _extrapolate(load_hist, t_next),
+                                solve_kw)
             else:
-                xg, dg = _first_touch_guess(hs, bonds, node, solve_kw)
-            loaded = solve_state(hs, bonds, xg, dg, mode="touch", node=node, **solve_kw)
+                first = _seed_state(hs, bonds, node, solve_kw)
+                loaded = _touch(hs, bonds, node, first, None, solve_kw)
             pos = hs.positions(loaded.x, np.array([node]))[0]
             offset = pos - sphere_centre(loaded.delta)
             phi = polar_angle(offset)
@@ -161,22 +166,21 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             # states instead would put the new bond where it sat under load
             # while its neighbours sit unloaded: a kink that inverts cells
             # when s is large.
-            dxdd, k_load = fixed_contact_tangent(hs, bonds, loaded)
-            du = loaded.delta - loaded.load / k_load
-            unloaded = solve_state(hs, bonds, loaded.x + (du - loaded.delta) * dxdd, du,
-                                   mode="load", load=0.0, **solve_kw)
+            unloaded = _unload(hs, bonds, loaded, solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             # Unloading curve at fixed contact, loaded -> unloaded.
             ns = options.unload_samples
             deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
             loads = [loaded.load]
             its = loaded.iterations + unloaded.iterations
+            n_fact = loaded.factorizations + unloaded.factorizations + 1
             for j, dj in enumerate(deltas[1:-1], start=1):
                 w = j / (ns + 1)
                 xs = (1 - w) * loaded.x + w * unloaded.x
                 st = solve_state(hs, bonds, xs, dj, mode="fixed", delta=dj, **solve_kw)
                 loads.append(st.load)
                 its += st.iterations
+                n_fact += st.factorizations
             loads.append(0.0)
             w_unload = _integrate(deltas, np.asarray(loads))
         except ConvergenceError as err:
@@ -196,6 +200,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         rec["pr"].append(pr[:, 0])
         rec["pz"].append(pr[:, 1])
         rec["it"].append(its)
+        rec["nf"].append(n_fact)
         load_hist = (load_hist + [(t_next, loaded)])[-2:]
         prev_load = loaded
         if progress is not None:
@@ -206,18 +211,21 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     if n == 0:
         raise ConvergenceError(failure or "the first contact step did not converge")
     arr = {key: np.asarray(v, dtype=float) for key, v in rec.items()}
-    if n >= 9:
-        G = energy_release_rate(arr["area"], arr["ge"])
+    if n >= 2 * HALF_WINDOW + 1:
+        G, G_noise = energy_release_rate(arr["area"], arr["ge"])
+        d_fit, _, d_noise = local_loglog_fit(arr["area"], arr["d"])
     else:
-        G = np.full(n, np.nan)
+        G = G_noise = d_fit = d_noise = np.full(n, np.nan)
         failure = failure or f"only {n} contact sizes reached: too few to compute G"
     return MarchResult(
-        s=float(s), phi=arr["phi"], a_over_R=arr["a"], area=arr["area"], d_over_R=arr["d"],
+        s=float(s), phi=arr["phi"], a_over_R=arr["a"], area=arr["area"], d_over_R=d_fit, d_raw=arr["d"],
+        d_noise=d_noise, G_noise=G_noise,
         gamma_energy=arr["ge"], gamma_work=arr["gw"], G=G,
         load_delta=arr["ld"], load_P=arr["lp"],
         unload_delta=arr["ud"].reshape(n, -1), unload_P=arr["up"].reshape(n, -1),
         profiles_r=arr["pr"].reshape(n, -1), profiles_z=arr["pz"].reshape(n, -1),
-        newton_iterations=arr["it"].astype(int), n_dofs=hs.n_dofs,
+        newton_iterations=arr["it"].astype(int), factorizations=arr["nf"].astype(int),
+        n_dofs=hs.n_dofs,
         options=options.as_dict() | {"domain_radius": hs.domain_radius},
         wall_time=time.perf_counter() - t_start, failure=failure)
 
@@ -238,28 +246,91 @@ def _seed_guess(hs: HalfSpace, bonds: BondedSet):
     return x, delta
 
 
-def _first_touch_guess(hs: HalfSpace, bonds: BondedSet, node: int, solve_kw: dict):
-    """Path-follow the seeded sphere in at fixed contact until `node` is about
-    to touch, with Euler predictors along the fixed-contact tangent; return
-    the predicted touching state.  (With strong surface tension the surface
-    stays flat and the sphere goes much deeper than the seed's cap before the
-    next node touches: too far for Newton to reach in one go.)"""
+def _seed_state(hs: HalfSpace, bonds: BondedSet, node: int, solve_kw: dict) -> State:
+    """Equilibrium of the seeded contact at a shallow depth: where the path
+    following of the first loading step starts."""
     x, delta = _seed_guess(hs, bonds)
     delta = max(delta, 1e-3 * hs.X[0, node] ** 2)
-    state = solve_state(hs, bonds, x, delta, mode="fixed", delta=delta, **solve_kw)
-    for _ in range(60):
+    return solve_state(hs, bonds, x, delta, mode="fixed", delta=delta, **solve_kw)
+
+
+def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, solve_kw: dict,
+           max_substeps: int = 60) -> State:
+    """The loading state at which `node` touches the sphere.
+
+    First from `guess` (extrapolated from the previous loading states); if
+    that fails, or there is no guess, by path following at fixed contact from
+    the equilibrium `start` (bonding a node where it touches leaves a state in
+    equilibrium, so the previous loading state qualifies): Euler predictors
+    along the fixed-contact tangent, the step doubled after a success and
+    halved after a failure, until the predicted touching depth is within
+    reach.  (With strong surface tension the sphere goes much deeper than the
+    geometric depth before the next node touches: too far for one Newton
+    solve from a flat guess.)"""
+    if guess is not None:
+        try:
+            return solve_state(hs, bonds, guess[0], guess[1], mode="touch", node=node, **solve_kw)
+        except ConvergenceError:
+            pass
+    state, step = start, None
+    for _ in range(max_substeps):
         dxdd, _ = fixed_contact_tangent(hs, bonds, state)
-        g = _gap_of(hs, state, node)
-        h = 1e-7 * max(state.delta, 1e-12)
-        trial = State(x=state.x + h * dxdd, delta=state.delta + h, load=0.0, iterations=0)
-        rate = (_gap_of(hs, trial, node) - g) / h
-        target = state.delta - g / rate if rate < 0 else np.inf
-        if target <= 2.0 * state.delta:
-            return state.x + (target - state.delta) * dxdd, target
-        d_new = 2.0 * state.delta
-        state = solve_state(hs, bonds, state.x + state.delta * dxdd, d_new, mode="fixed",
-                            delta=d_new, **solve_kw)
-    raise ConvergenceError("the first contact node never touches the sphere")
+        target = _predicted_touch_depth(hs, state, dxdd, node)
+        if step is None:
+            step = max(state.delta, 1e-12)
+        if target - state.delta <= step:
+            try:
+                return solve_state(hs, bonds, state.x + (target - state.delta) * dxdd, target,
+                                   mode="touch", node=node, **solve_kw)
+            except ConvergenceError:
+                step = 0.5 * (target - state.delta)
+                continue
+        d_new = state.delta + step
+        try:
+            state = solve_state(hs, bonds, state.x + step * dxdd, d_new, mode="fixed",
+                                delta=d_new, **solve_kw)
+            step *= 2.0
+        except ConvergenceError:
+            step *= 0.5
+    raise ConvergenceError(f"loading: node at r = {hs.X[0, node]:.4g} R not brought into "
+                           f"contact in {max_substeps} sub-steps")
+
+
+def _predicted_touch_depth(hs, state: State, dxdd: np.ndarray, node: int) -> float:
+    g = _gap_of(hs, state, node)
+    h = 1e-7 * max(state.delta, 1e-12)
+    trial = State(x=state.x + h * dxdd, delta=state.delta + h, load=0.0, iterations=0)
+    rate = (_gap_of(hs, trial, node) - g) / h
+    return state.delta - g / rate if rate < 0 else np.inf
+
+
+def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, solve_kw: dict,
+            max_substeps: int = 40) -> State:
+    """Unload at fixed contact to P = 0.
+
+    Predicted along the fixed-contact tangent (linear unloading); where the
+    unloading is too nonlinear for that, by path following in delta with the
+    step halved after each failure.  (Extrapolating earlier unloaded states
+    instead would put the new bond where it sat under load while its
+    neighbours sit unloaded: a kink that inverts cells when s is large.)"""
+    state, step = loaded, np.inf
+    for _ in range(max_substeps):
+        dxdd, k = fixed_contact_tangent(hs, bonds, state)
+        target = state.delta - state.load / k
+        if abs(target - state.delta) <= step:
+            try:
+                return solve_state(hs, bonds, state.x + (target - state.delta) * dxdd, target,
+                                   mode="load", load=0.0, **solve_kw)
+            except ConvergenceError:
+                step = 0.5 * abs(target - state.delta)
+                continue
+        d_new = state.delta + np.sign(target - state.delta) * step
+        try:
+            state = solve_state(hs, bonds, state.x + (d_new - state.delta) * dxdd, d_new,
+                                mode="fixed", delta=d_new, **solve_kw)
+        except ConvergenceError:
+            step *= 0.5
+    raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps")
 
 
 def _gap_of(hs: HalfSpace, state: State, node: int) -> float:

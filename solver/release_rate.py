@@ -1,37 +1,51 @@
-"""Energy release rate G = dGamma/dA from the march's Gamma(A).
+"""Energy release rate G = dGamma/dA (eq 11) from the march's Gamma(A), and the
+same local smoothing for the other outputs of a march.
 
 Differencing Gamma node by node is noisy: P2 vertex and mid-side nodes
-alternate along the surface, so consecutive steps see slightly different
-discretisations.  Gamma(A) is a smooth power-law-like function (Gamma ~ A^(5/2)
-for JKR, ~ A^2 for a liquid), so G is taken from a local least-squares
-quadratic of ln Gamma against ln A over a window that spans several
-vertex/mid-side periods:
+alternate along the surface, so consecutive contact sizes see slightly
+different discretisations (a +-0.5% alternation in d, for instance).
+Gamma(A) is smooth and power-law-like (Gamma ~ A^(5/2) for JKR, ~ A^2 for a
+liquid), so every quantity y(A) is taken from a local least-squares quadratic
+of ln y against ln A over a window spanning several vertex/mid-side periods:
 
-    G = (Gamma / A) d ln Gamma / d ln A.
+    G = (Gamma / A) d ln Gamma / d ln A,
+
+and the root-mean-square residual of that fit is kept as the size of the
+node-to-node discretisation noise.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+HALF_WINDOW = 4
 
-def energy_release_rate(A: np.ndarray, gamma: np.ndarray, half_window: int = 4) -> np.ndarray:
-    """G at every A from a local quadratic fit of ln Gamma vs ln A.
 
-    Near the ends of the march the window is shifted inwards (not shrunk), so
+def local_loglog_fit(x: np.ndarray, y: np.ndarray, half_window: int = HALF_WINDOW):
+    """Fitted y, d ln y/d ln x and the rms relative residual at every point.
+
+    Near the ends of the series the window is shifted inwards (not shrunk), so
     every estimate uses 2 half_window + 1 points.
     """
-    A, gamma = np.asarray(A, float), np.asarray(gamma, float)
-    n = A.size
-    if n < 2 * half_window + 1:
-        raise ValueError(f"need at least {2 * half_window + 1} contact sizes to compute G, got {n}")
-    if np.any(gamma <= 0) or np.any(np.diff(A) <= 0):
-        raise ValueError("Gamma must be positive and A increasing to compute G")
-    t, f = np.log(A), np.log(gamma)
-    G = np.empty(n)
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = x.size
+    width = 2 * half_window + 1
+    if n < width:
+        raise ValueError(f"need at least {width} contact sizes, got {n}")
+    if np.any(y <= 0) or np.any(np.diff(x) <= 0):
+        raise ValueError("values must be positive and x increasing for a log-log fit")
+    t, f = np.log(x), np.log(y)
+    fit, slope, rms = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):
-        lo = min(max(i - half_window, 0), n - 2 * half_window - 1)
-        sl = slice(lo, lo + 2 * half_window + 1)
+        lo = min(max(i - half_window, 0), n - width)
+        sl = slice(lo, lo + width)
         c = np.polyfit(t[sl] - t[i], f[sl], 2)
-        G[i] = np.exp(c[2]) / A[i] * c[1]
-    return G
+        fit[i], slope[i] = np.exp(c[2]), c[1]
+        rms[i] = np.sqrt(np.mean((np.polyval(c, t[sl] - t[i]) - f[sl]) ** 2))
+    return fit, slope, rms
+
+
+def energy_release_rate(A: np.ndarray, gamma: np.ndarray, half_window: int = HALF_WINDOW):
+    """G(A) = dGamma/dA and its noise estimate (relative), from the local fit."""
+    fit, slope, rms = local_loglog_fit(A, gamma, half_window)
+    return fit / np.asarray(A, float) * slope, rms

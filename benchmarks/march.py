@@ -1,0 +1,74 @@
+"""Benchmark: one full march (default s = 1, contact line to the equator) on one
+core, with where the time goes.
+
+    python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--out FILE.json]
+
+Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
+time, seconds per factorisation / back-substitution / tangent assembly /
+residual, and the top of a cProfile of the run.  Run it with
+OMP_NUM_THREADS=1 so the figures are one-core figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import pstats
+import time
+
+from contactst.solver import MeshOptions, SolverOptions, run_march
+
+
+def stat_of(stats: pstats.Stats, name: str):
+    for (file, line, func), (cc, nc, tt, ct, callers) in stats.stats.items():
+        if func == name or f"{file}:{func}".endswith(name):
+            return nc, ct
+    return 0, 0.0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--s", type=float, default=1.0)
+    ap.add_argument("--q", type=float, default=MeshOptions().q)
+    ap.add_argument("--phi-max", type=float, default=90.0)
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+
+    opts = SolverOptions(mesh=MeshOptions(q=args.q))
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    prof.enable()
+    result = run_march(args.s, args.phi_max, opts)
+    prof.disable()
+    wall = time.perf_counter() - t0
+    st = pstats.Stats(prof)
+    parts = {
+        "factorisation (splu)": "linalg.py:__init__",
+        "back-substitution": "linalg.py:solve",
+        "tangent assembly": "halfspace.py:tangent",
+        "residual assembly": "halfspace.py:residual",
+    }
+    report = {
+        "s": args.s, "q": args.q, "phi_max_deg": args.phi_max,
+        "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
+        "newton_iterations": int(result.newton_iterations.sum()),
+        "factorisations": int(result.factorizations.sum()),
+        "wall_s": round(wall, 1), "failure": result.failure,
+    }
+    for label, key in parts.items():
+        n, t = stat_of(st, key)
+        report[label] = {"calls": n, "total_s": round(t, 2),
+                         "per_call_ms": round(1e3 * t / n, 2) if n else None}
+    print(json.dumps(report, indent=2))
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)
+    print(buf.getvalue())
+    if args.out:
+        with open(args.out, "w") as fh:
+            json.dump(report, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()
