@@ -43,6 +43,7 @@ class BondedSet:
         self.X = X
         self.nodes = np.zeros(0, dtype=int)
         self.offsets = np.zeros((0, 2))
+        self.version = 0
         self._rebuild()
 
     def copy(self) -> "BondedSet":
@@ -58,6 +59,7 @@ class BondedSet:
         self._rebuild()
 
     def _rebuild(self) -> None:
+        self.version += 1  # factorisations remember the version they belong to
         n = self.n_nodes
         mask = np.ones(self.n_dofs, dtype=bool)
         mask[self.fixed_dofs] = False

@@ -40,14 +40,15 @@ class SolverOptions:
                   at their own radius (linear theory of an incompressible
                   solid: no radial displacement); 0 starts from the single
                   node on the axis.
-    unload_samples: interior points on each unloading curve; the unloading
-                  work is integrated over them (>= 1: Simpson's rule).
+    unload_samples: interior points solved on each unloading curve (for
+                  plots); 0 integrates the unloading work by Hermite's rule
+                  on the end values and slopes, >= 1 by Simpson's on samples.
     profile_radius: surface profiles are kept for r <= profile_radius R.
     """
 
     mesh: MeshOptions = MeshOptions()
     a_seed: float = 0.01
-    unload_samples: int = 1
+    unload_samples: int = 0
     xtol: float = 1e-10
     max_newton: int = 25
     profile_radius: float = 4.0
@@ -105,15 +106,6 @@ def validate(s: float, phi_max_deg: float) -> None:
                          f"(a/R <= 1), got {phi_max_deg}")
 
 
-def _extrapolate(history: list, t_next: float):
-    """Predict (x, delta) at parameter t_next from the last two states."""
-    if len(history) == 1:
-        return history[-1][1].x.copy(), history[-1][1].delta
-    (t0, s0), (t1, s1) = history[-2], history[-1]
-    w = (t_next - t1) / (t1 - t0)
-    return s1.x + w * (s1.x - s0.x), s1.delta + w * (s1.delta - s0.delta)
-
-
 def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
               options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact from the seed to the contact angle phi_max_deg."""
@@ -134,55 +126,68 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
                                "pr", "pz", "it", "nf")}
     failure = None
-    x_ref = hs.reference_state()
     # The seed is bonded without a loading history: its first state's energy
     # stands in for the work done to reach it (zero when a_seed = 0).
-    load_hist: list = []
     w_load = None
-    prev_load: State | None = None
+    prev: tuple | None = None  # (loaded state after bonding, its path rate, stiffness, LU)
     phi_max = np.radians(phi_max_deg)
     while k < nodes.size:
         node = nodes[k]
-        t_next = np.log(hs.X[0, node])
         try:
-            if load_hist:
-                loaded = _touch(hs, bonds, node, prev_load, _extrapolate(load_hist, t_next),
-                                solve_kw)
+            if prev is None:
+                start = _seed_state(hs, bonds, node, solve_kw)
+                loaded = _touch(hs, bonds, node, start, None, None, solve_kw)
             else:
-                first = _seed_state(hs, bonds, node, solve_kw)
-                loaded = _touch(hs, bonds, node, first, None, solve_kw)
+                start, rate, _, lu = prev
+                target = _predicted_touch_depth(hs, start, rate, node)
+                guess = (start.x + (target - start.delta) * rate, target) \
+                    if np.isfinite(target) else None
+                loaded = _touch(hs, bonds, node, start, guess, lu, solve_kw)
             pos = hs.positions(loaded.x, np.array([node]))[0]
             offset = pos - sphere_centre(loaded.delta)
             phi = polar_angle(offset)
             if phi > phi_max:
                 break
-            if w_load is None:
+            if prev is None:
                 w_load = hs.energy(loaded.x)
             else:
-                w_load += 0.5 * (prev_load.load + loaded.load) * (loaded.delta - prev_load.delta)
+                # Loading at fixed contact between two touches: Hermite's rule
+                # with the end slopes dP/d(delta) of that contact set.
+                # A slope from a factorisation handed in from the previous state
+                # would be stale; without a fresh one, the trapezoidal rule.
+                if loaded.factorizations:
+                    w_load += _hermite(start.delta, loaded.delta, start.load, loaded.load,
+                                       prev[2], loaded.lu.stiffness)
+                else:
+                    w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
             bonds.bond(node, offset)
-            # Predict the unloaded state along the fixed-contact tangent at the
-            # loaded state (linear unloading).  Extrapolating earlier unloaded
-            # states instead would put the new bond where it sat under load
-            # while its neighbours sit unloaded: a kink that inverts cells
-            # when s is large.
-            unloaded = _unload(hs, bonds, loaded, solve_kw)
+            rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded)
+            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu, solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
-            # Unloading curve at fixed contact, loaded -> unloaded.
+            its = loaded.iterations + unloaded.iterations
+            n_fact = loaded.factorizations + unloaded.factorizations + 1
+            # Unloading curve at fixed contact, loaded -> unloaded: Hermite's
+            # rule on the end slopes, or Simpson's on interior samples.
             ns = options.unload_samples
             deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
             loads = [loaded.load]
-            its = loaded.iterations + unloaded.iterations
-            n_fact = loaded.factorizations + unloaded.factorizations + 1
             for j, dj in enumerate(deltas[1:-1], start=1):
                 w = j / (ns + 1)
-                xs = (1 - w) * loaded.x + w * unloaded.x
-                st = solve_state(hs, bonds, xs, dj, mode="fixed", delta=dj, **solve_kw)
+                st = _at_depth(hs, bonds, (1 - w) * loaded.x + w * unloaded.x, dj, loaded,
+                               unloaded.lu, solve_kw)
                 loads.append(st.load)
                 its += st.iterations
                 n_fact += st.factorizations
             loads.append(0.0)
-            w_unload = _integrate(deltas, np.asarray(loads))
+            if ns == 0:
+                if unloaded.factorizations:
+                    k_un = unloaded.lu.stiffness
+                else:
+                    k_un = fixed_contact_tangent(hs, bonds, unloaded)[1]
+                    n_fact += 1
+                w_unload = _hermite(loaded.delta, unloaded.delta, loaded.load, 0.0, k_load, k_un)
+            else:
+                w_unload = _integrate(deltas, np.asarray(loads))
         except ConvergenceError as err:
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
             break
@@ -201,8 +206,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         rec["pz"].append(pr[:, 1])
         rec["it"].append(its)
         rec["nf"].append(n_fact)
-        load_hist = (load_hist + [(t_next, loaded)])[-2:]
-        prev_load = loaded
+        # Bonding a node where it touches leaves the loaded state in
+        # equilibrium: the next loading step follows the path from there.
+        prev = (loaded, rate, k_load, lu)
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
         k += 1
@@ -254,11 +260,12 @@ def _seed_state(hs: HalfSpace, bonds: BondedSet, node: int, solve_kw: dict) -> S
     return solve_state(hs, bonds, x, delta, mode="fixed", delta=delta, **solve_kw)
 
 
-def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, solve_kw: dict,
-           max_substeps: int = 60) -> State:
+def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,
+           solve_kw: dict, max_substeps: int = 60) -> State:
     """The loading state at which `node` touches the sphere.
 
-    First from `guess` (extrapolated from the previous loading states); if
+    First from `guess` (predicted along the fixed-contact path), with `lu`
+    for the first chord steps; if
     that fails, or there is no guess, by path following at fixed contact from
     the equilibrium `start` (bonding a node where it touches leaves a state in
     equilibrium, so the previous loading state qualifies): Euler predictors
@@ -269,26 +276,27 @@ def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, solv
     solve from a flat guess.)"""
     if guess is not None:
         try:
-            return solve_state(hs, bonds, guess[0], guess[1], mode="touch", node=node, **solve_kw)
+            return solve_state(hs, bonds, guess[0], guess[1], mode="touch", node=node, lu=lu,
+                               **solve_kw)
         except ConvergenceError:
             pass
     state, step = start, None
     for _ in range(max_substeps):
-        dxdd, _ = fixed_contact_tangent(hs, bonds, state)
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
         target = _predicted_touch_depth(hs, state, dxdd, node)
         if step is None:
             step = max(state.delta, 1e-12)
         if target - state.delta <= step:
             try:
                 return solve_state(hs, bonds, state.x + (target - state.delta) * dxdd, target,
-                                   mode="touch", node=node, **solve_kw)
+                                   mode="touch", node=node, lu=lu, **solve_kw)
             except ConvergenceError:
                 step = 0.5 * (target - state.delta)
                 continue
         d_new = state.delta + step
         try:
             state = solve_state(hs, bonds, state.x + step * dxdd, d_new, mode="fixed",
-                                delta=d_new, **solve_kw)
+                                delta=d_new, lu=lu, **solve_kw)
             step *= 2.0
         except ConvergenceError:
             step *= 0.5
@@ -304,30 +312,57 @@ def _predicted_touch_depth(hs, state: State, dxdd: np.ndarray, node: int) -> flo
     return state.delta - g / rate if rate < 0 else np.inf
 
 
-def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, solve_kw: dict,
-            max_substeps: int = 40) -> State:
+def _at_depth(hs: HalfSpace, bonds: BondedSet, guess_x: np.ndarray, delta: float,
+              start: State, lu, solve_kw: dict, max_substeps: int = 40) -> State:
+    """The fixed-contact state at depth `delta`: from `guess_x`, or where that
+    fails by path following from the equilibrium `start`."""
+    try:
+        return solve_state(hs, bonds, guess_x, delta, mode="fixed", delta=delta, lu=lu,
+                           **solve_kw)
+    except ConvergenceError:
+        pass
+    state, step = start, abs(delta - start.delta) / 2
+    for _ in range(max_substeps):
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
+        d_new = delta if abs(delta - state.delta) <= step else \
+            state.delta + np.sign(delta - state.delta) * step
+        try:
+            state = solve_state(hs, bonds, state.x + (d_new - state.delta) * dxdd, d_new,
+                                mode="fixed", delta=d_new, lu=lu, **solve_kw)
+        except ConvergenceError:
+            step *= 0.5
+            continue
+        if d_new == delta:
+            return state
+    raise ConvergenceError(f"fixed-contact state at delta = {delta:.4g} R not reached "
+                           f"in {max_substeps} sub-steps")
+
+
+def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k: float,
+            lu, solve_kw: dict, max_substeps: int = 40) -> State:
     """Unload at fixed contact to P = 0.
 
-    Predicted along the fixed-contact tangent (linear unloading); where the
+    Predicted along the fixed-contact tangent at the loaded state (rate,
+    stiffness k and its factorisation lu: linear unloading); where the
     unloading is too nonlinear for that, by path following in delta with the
     step halved after each failure.  (Extrapolating earlier unloaded states
     instead would put the new bond where it sat under load while its
     neighbours sit unloaded: a kink that inverts cells when s is large.)"""
     state, step = loaded, np.inf
     for _ in range(max_substeps):
-        dxdd, k = fixed_contact_tangent(hs, bonds, state)
         target = state.delta - state.load / k
         if abs(target - state.delta) <= step:
             try:
-                return solve_state(hs, bonds, state.x + (target - state.delta) * dxdd, target,
-                                   mode="load", load=0.0, **solve_kw)
+                return solve_state(hs, bonds, state.x + (target - state.delta) * rate, target,
+                                   mode="load", load=0.0, lu=lu, **solve_kw)
             except ConvergenceError:
                 step = 0.5 * abs(target - state.delta)
                 continue
         d_new = state.delta + np.sign(target - state.delta) * step
         try:
-            state = solve_state(hs, bonds, state.x + (d_new - state.delta) * dxdd, d_new,
-                                mode="fixed", delta=d_new, **solve_kw)
+            state = solve_state(hs, bonds, state.x + (d_new - state.delta) * rate, d_new,
+                                mode="fixed", delta=d_new, lu=lu, **solve_kw)
+            rate, k, lu = fixed_contact_tangent(hs, bonds, state)
         except ConvergenceError:
             step *= 0.5
     raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps")
@@ -336,6 +371,12 @@ def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, solve_kw: dict,
 def _gap_of(hs: HalfSpace, state: State, node: int) -> float:
     pos = hs.positions(state.x, np.array([node]))[0]
     return float(np.hypot(pos[0], pos[1] - sphere_centre(state.delta)[1]) - 1.0)
+
+
+def _hermite(d0: float, d1: float, p0: float, p1: float, k0: float, k1: float) -> float:
+    """int_{d0}^{d1} P d(delta) from end values and slopes (exact for cubics)."""
+    h = d1 - d0
+    return 0.5 * h * (p0 + p1) + h * h / 12.0 * (k0 - k1)
 
 
 def _integrate(x: np.ndarray, y: np.ndarray) -> float:

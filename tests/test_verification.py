@@ -1,0 +1,70 @@
+"""Verification against theory on the default (converged) mesh.  Slow: each
+march takes minutes; run with `python -m pytest -m slow`.  The figures these
+tests produced are quoted in README (Verification)."""
+
+import numpy as np
+import pytest
+
+from contactst.solver import MeshOptions, SolverOptions, run_march
+from contactst.theory import (jkr_depth_from_w, jkr_work, liquid_contact_radius,
+                              style_depth)
+
+pytestmark = pytest.mark.slow
+
+_cache = {}
+
+
+def march(s, phi_max=90.0, **mesh):
+    key = (s, phi_max, tuple(sorted(mesh.items())))
+    if key not in _cache:
+        opts = SolverOptions(mesh=MeshOptions(**mesh)) if mesh else SolverOptions()
+        _cache[key] = run_march(s, phi_max, opts)
+    return _cache[key]
+
+
+def past_seed(r):
+    return r.a_over_R > 3 * SolverOptions().a_seed
+
+
+def test_jkr_at_s0():
+    r = march(0.0, 45.0)
+    assert r.failure is None
+    small = past_seed(r) & (r.a_over_R <= 0.2)
+    np.testing.assert_allclose(r.W_over_muR[small], jkr_work(r.a_over_R[small]), rtol=0.02)
+    mid = past_seed(r) & (r.a_over_R <= 0.5)
+    np.testing.assert_allclose(r.d_over_R[mid], jkr_depth_from_w(r.W_over_muR[mid]), rtol=0.02)
+
+
+@pytest.mark.parametrize("s", [50.0, 100.0])
+def test_liquid_limit(s):
+    r = march(s)
+    assert r.failure is None
+    sel = (r.d_over_R >= 0.2) & (r.d_over_R <= 1.0)
+    assert sel.sum() > 10
+    ws = r.W_over_sigma[sel]
+    np.testing.assert_allclose(r.d_over_R[sel], ws, rtol=0.04)
+    np.testing.assert_allclose(r.a_over_R[sel], liquid_contact_radius(np.minimum(ws, 2)), rtol=0.04)
+
+
+def test_liquid_limit_gap_shrinks_with_s():
+    gaps = []
+    for s in (50.0, 100.0):
+        r = march(s)
+        sel = (r.d_over_R >= 0.2) & (r.d_over_R <= 1.0)
+        gaps.append(np.mean(np.abs(r.d_over_R[sel] / r.W_over_sigma[sel] - 1)))
+    assert gaps[1] < gaps[0]
+
+
+@pytest.mark.parametrize("s", [1.0, 10.0, 50.0])
+def test_style_eq12_at_intermediate_s(s):
+    r = march(s)
+    sel = past_seed(r) & (r.a_over_R <= 0.9)
+    d12 = np.array([style_depth(w, s) for w in r.W_over_muR[sel]])
+    np.testing.assert_allclose(r.d_over_R[sel], d12, rtol=0.05)
+
+
+@pytest.mark.parametrize("s", [0.0, 1.0, 10.0, 50.0])
+def test_energy_balance(s):
+    r = march(s, 45.0 if s == 0 else 90.0)
+    sel = past_seed(r)
+    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
