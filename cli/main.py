@@ -34,6 +34,7 @@ def solve(
                                  "the contact edge); default: the converged default."),
     stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress line on stderr."),
 ) -> None:
     """Run the load/unload march for one s and print the equilibrium triads."""
     from contactst.solver import MeshOptions, SolverOptions, rows, run_march
@@ -42,11 +43,14 @@ def solve(
     if not math.isfinite(s) or s < 0:
         raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
     opts = SolverOptions() if q is None else SolverOptions(mesh=MeshOptions(q=q))
+    progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
-        result = run_march(s, phi_max, opts)
+        result = run_march(s, phi_max, opts, progress=progress)
     except (ValueError, ConvergenceError) as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
+    if progress is not None:
+        sys.stderr.write("\n")
     table = rows(result)[::stride]
     if as_json:
         for row in table:
@@ -65,6 +69,19 @@ def solve(
     if result.failure:
         typer.echo(f"march stopped early: {result.failure}", err=True)
         raise typer.Exit(1)
+
+
+def _progress_printer():
+    import time
+
+    t0 = time.perf_counter()
+
+    def show(phi_deg: float, phi_max_deg: float) -> None:
+        sys.stderr.write(f"\rcontact line at phi = {phi_deg:6.2f} of {phi_max_deg:g} deg, "
+                         f"{time.perf_counter() - t0:6.0f} s elapsed")
+        sys.stderr.flush()
+
+    return show
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -26,7 +26,7 @@ class HalfSpace:
         self.s = float(s)
         self.mesh_options = mesh_options
         points, tri, far_vertices, self.domain_radius = graded_halfspace(mesh_options, s)
-        self.mesh = MeshTri(points, tri)
+        self.mesh = MeshTri(np.ascontiguousarray(points), np.ascontiguousarray(tri))
         self.bulk = Bulk(self.mesh)
         self.n_nodes = self.bulk.n_nodes
         self.n_dofs = self.bulk.n_dofs

@@ -40,15 +40,16 @@ class SolverOptions:
                   at their own radius (linear theory of an incompressible
                   solid: no radial displacement); 0 starts from the single
                   node on the axis.
-    unload_samples: interior points solved on each unloading curve (for
-                  plots); 0 integrates the unloading work by Hermite's rule
-                  on the end values and slopes, >= 1 by Simpson's on samples.
+    unload_samples: interior points solved on each unloading curve; the
+                  unloading work is integrated by Simpson's rule over them
+                  (0: Hermite's rule on the end values and slopes, cheaper but
+                  1% off at s = 10, a/R = 0.8, where unloading is nonlinear).
     profile_radius: surface profiles are kept for r <= profile_radius R.
     """
 
     mesh: MeshOptions = MeshOptions()
     a_seed: float = 0.01
-    unload_samples: int = 0
+    unload_samples: int = 1
     xtol: float = 1e-10
     max_newton: int = 25
     profile_radius: float = 4.0
