@@ -32,7 +32,7 @@ def report(result, a_points):
     s = result.s
     past_seed = result.a_over_R > 3 * SolverOptions().a_seed
     out = {"s": s, "q": result.options["mesh"]["q"], "domain_radius": result.options["domain_radius"],
-           "unknowns": result.n_dofs, "contact_sizes": int(result.phi.size),
+           "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
            "a_max": float(result.a_over_R.max()), "wall_s": round(result.wall_time, 1),
            "failure": result.failure,
            "energy_balance_max": float(np.max(np.abs(result.gamma_work[past_seed] /
@@ -58,6 +58,10 @@ def report(result, a_points):
     return out
 
 
+def _plain(o):
+    return o.item() if hasattr(o, "item") else str(o)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--s", type=float, nargs="+", default=[0.0, 1.0, 10.0, 50.0, 100.0])
@@ -72,10 +76,10 @@ def main() -> None:
             for L in args.domain_radius:
                 opts = SolverOptions(mesh=MeshOptions(q=q, domain_radius=L))
                 rep = report(run_march(s, args.phi_max, opts), args.at)
-                print(json.dumps(rep))
+                print(json.dumps(rep, default=_plain))
                 if args.out:
                     with open(args.out, "a") as fh:
-                        fh.write(json.dumps(rep) + "\n")
+                        fh.write(json.dumps(rep, default=_plain) + "\n")
 
 
 if __name__ == "__main__":

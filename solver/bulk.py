@@ -33,11 +33,11 @@ class Bulk:
         self.n_dofs = 2 * ub.N + pb.N
         self.node_coords = ub.doflocs  # (2, N2) reference positions of P2 nodes
 
-        r = ub.global_coordinates().value[0]             # (E, Q)
+        r = np.asarray(ub.global_coordinates())[0]       # (E, Q)
         self.dV = 2.0 * np.pi * r * ub.dx                # (E, Q)
-        phi = np.array([b[0].value for b in ub.basis])   # (6, E, Q)
+        phi = np.array([np.asarray(b[0]) for b in ub.basis])  # (6, E, Q)
         dphi = np.array([b[0].grad for b in ub.basis])   # (6, 2, E, Q)
-        self.psi = np.array([b[0].value for b in pb.basis]).transpose(1, 2, 0)  # (E, Q, 3)
+        self.psi = np.array([np.asarray(b[0]) for b in pb.basis]).transpose(1, 2, 0)  # (E, Q, 3)
 
         E, Q = r.shape
         # B[e, q, i, a]: component i of dF for local displacement dof a

@@ -62,3 +62,28 @@ def style_contact_radius(d, s):
     abar^2 = 2 dbar - dbar^2 + 1/(2 pi s + 1/(dbar + dbar^2))."""
     d = np.asarray(d, float)
     return np.sqrt(2 * d - d ** 2 + 1 / (2 * np.pi * s + 1 / (d + d ** 2)))
+
+
+def _sphere_hertz_load(a):
+    """Load of the frictionless small-strain indentation of a half-space by a
+    rigid sphere (not a paraboloid) at contact radius a, over E* R^2:
+    (1/2) [(a^2 + 1) ln((1 + a)/(1 - a)) - 2a]  (Segedin 1957; Maugis 2000)."""
+    a = np.asarray(a, float)
+    return 0.5 * ((a ** 2 + 1) * np.log((1 + a) / (1 - a)) - 2 * a)
+
+
+def jkr_sphere_work(a):
+    """JKR at zero load for the exact sphere profile (small strain, Maugis):
+    G = P_H^2/(8 pi E* a^3) with the sphere's P_H, E* = 4 mu.  Differs from
+    eq (1) by the factor (P_H,sphere/P_H,paraboloid)^2 = 1 + 0.8 (a/R)^2 + ...:
+    the sphere-vs-paraboloid part of the departure from JKR."""
+    a = np.asarray(a, float)
+    PH = 4.0 * _sphere_hertz_load(a)          # over mu R^2
+    return PH ** 2 / (8 * np.pi * 4.0 * a ** 3)
+
+
+def jkr_sphere_depth(a):
+    """Zero-load depth for the exact sphere profile (small strain):
+    d = (a/2) ln((1 + a)/(1 - a)) - P_H/(2 a E*)."""
+    a = np.asarray(a, float)
+    return 0.5 * a * np.log((1 + a) / (1 - a)) - _sphere_hertz_load(a) / (2 * a)

@@ -1,0 +1,48 @@
+"""The closed forms against hand-computed values and against each other's limits."""
+
+import numpy as np
+import pytest
+
+from contactst.theory import (jkr_contact_radius, jkr_depth, jkr_depth_from_w, jkr_sphere_depth,
+                              jkr_sphere_work, jkr_work, liquid_contact_radius, liquid_depth,
+                              style_contact_radius, style_depth)
+
+
+def test_jkr_hand_values():
+    # (sqrt(3) pi / 8)^(2/3) = 0.77342, the 0.7735 of the paper's eq (2)
+    assert jkr_depth_from_w(1.0) == pytest.approx(0.773417, rel=1e-5)
+    # (9 pi / 8)^(1/3) = 1.52324
+    assert jkr_contact_radius(1.0) == pytest.approx(1.523236, rel=1e-5)
+    a = np.array([0.05, 0.2, 0.5])
+    np.testing.assert_allclose(jkr_contact_radius(jkr_work(a)), a)
+    np.testing.assert_allclose(jkr_depth_from_w(jkr_work(a)), jkr_depth(a))
+
+
+def test_style_eq12_limits():
+    for w in (1e-4, 0.01, 1.0):
+        assert style_depth(w, 0.0) == pytest.approx(jkr_depth_from_w(w), rel=1e-10)
+        assert style_depth(w, 1e8) == pytest.approx(liquid_depth(w / 1e8), rel=1e-3)
+    # eq (12) by hand at w = 1, s = 1: 9.2376 d^1.5 + 6.2832 d = 6.2832
+    d = style_depth(1.0, 1.0)
+    assert 16 / np.sqrt(3) * d ** 1.5 + 2 * np.pi * d == pytest.approx(2 * np.pi)
+
+
+def test_eq13_limits():
+    d = np.array([0.01, 0.1, 0.5, 0.9])
+    np.testing.assert_allclose(style_contact_radius(d, 1e-12), np.sqrt(3 * d), rtol=1e-9)  # JKR
+    np.testing.assert_allclose(style_contact_radius(d, 1e12), liquid_contact_radius(d), rtol=1e-9)
+
+
+def test_liquid_limit():
+    assert liquid_contact_radius(1.0) == pytest.approx(1.0)
+    assert liquid_contact_radius(0.5) == pytest.approx(np.sqrt(0.75))
+    with pytest.raises(ValueError):
+        liquid_contact_radius(2.5)
+
+
+def test_sphere_jkr_tends_to_paraboloid_jkr():
+    a = np.array([1e-3, 1e-2])
+    np.testing.assert_allclose(jkr_sphere_work(a), jkr_work(a), rtol=1e-4)
+    np.testing.assert_allclose(jkr_sphere_depth(a), jkr_depth(a), rtol=1e-4)
+    # leading correction: (1 + 0.4 a^2)^2 ~ 1 + 0.8 a^2
+    assert jkr_sphere_work(0.05) / jkr_work(0.05) - 1 == pytest.approx(0.8 * 0.05 ** 2, rel=0.02)
