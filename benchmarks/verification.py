@@ -30,7 +30,7 @@ def at(result, field, a):
 
 def report(result, a_points):
     s = result.s
-    past_seed = result.a_over_R > 3 * SolverOptions().a_seed
+    past_seed = result.a_over_R > 3 * result.options["a_seed"]
     out = {"s": s, "q": result.options["mesh"]["q"], "domain_radius": result.options["domain_radius"],
            "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
            "a_max": float(result.a_over_R.max()), "wall_s": round(result.wall_time, 1),
@@ -67,6 +67,7 @@ def main() -> None:
     ap.add_argument("--s", type=float, nargs="+", default=[0.0, 1.0, 10.0, 50.0, 100.0])
     ap.add_argument("--q", type=float, nargs="+", default=[MeshOptions().q])
     ap.add_argument("--domain-radius", type=float, nargs="+", default=[None])
+    ap.add_argument("--a-seed", type=float, nargs="+", default=[SolverOptions().a_seed])
     ap.add_argument("--phi-max", type=float, default=90.0)
     ap.add_argument("--at", type=float, nargs="+", default=[0.1, 0.2, 0.3, 0.5, 0.7, 0.9])
     ap.add_argument("--out", default=None, help="append JSON lines here")
@@ -74,12 +75,14 @@ def main() -> None:
     for s in args.s:
         for q in args.q:
             for L in args.domain_radius:
-                opts = SolverOptions(mesh=MeshOptions(q=q, domain_radius=L))
-                rep = report(run_march(s, args.phi_max, opts), args.at)
-                print(json.dumps(rep, default=_plain))
-                if args.out:
-                    with open(args.out, "a") as fh:
-                        fh.write(json.dumps(rep, default=_plain) + "\n")
+                for seed in args.a_seed:
+                    opts = SolverOptions(mesh=MeshOptions(q=q, domain_radius=L), a_seed=seed)
+                    rep = report(run_march(s, args.phi_max, opts), args.at)
+                    rep["a_seed"] = seed
+                    print(json.dumps(rep, default=_plain), flush=True)
+                    if args.out:
+                        with open(args.out, "a") as fh:
+                            fh.write(json.dumps(rep, default=_plain) + "\n")
 
 
 if __name__ == "__main__":

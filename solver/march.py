@@ -275,12 +275,13 @@ def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,
     reach.  (With strong surface tension the sphere goes much deeper than the
     geometric depth before the next node touches: too far for one Newton
     solve from a flat guess.)"""
+    last = None
     if guess is not None:
         try:
             return solve_state(hs, bonds, guess[0], guess[1], mode="touch", node=node, lu=lu,
                                **solve_kw)
-        except ConvergenceError:
-            pass
+        except ConvergenceError as err:
+            last = err
     state, step = start, None
     for _ in range(max_substeps):
         dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
@@ -291,18 +292,18 @@ def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,
             try:
                 return solve_state(hs, bonds, state.x + (target - state.delta) * dxdd, target,
                                    mode="touch", node=node, lu=lu, **solve_kw)
-            except ConvergenceError:
-                step = 0.5 * (target - state.delta)
+            except ConvergenceError as err:
+                last, step = err, 0.5 * (target - state.delta)
                 continue
         d_new = state.delta + step
         try:
             state = solve_state(hs, bonds, state.x + step * dxdd, d_new, mode="fixed",
                                 delta=d_new, lu=lu, **solve_kw)
             step *= 2.0
-        except ConvergenceError:
-            step *= 0.5
+        except ConvergenceError as err:
+            last, step = err, step * 0.5
     raise ConvergenceError(f"loading: node at r = {hs.X[0, node]:.4g} R not brought into "
-                           f"contact in {max_substeps} sub-steps")
+                           f"contact in {max_substeps} sub-steps (last: {last})")
 
 
 def _predicted_touch_depth(hs, state: State, dxdd: np.ndarray, node: int) -> float:
@@ -320,8 +321,8 @@ def _at_depth(hs: HalfSpace, bonds: BondedSet, guess_x: np.ndarray, delta: float
     try:
         return solve_state(hs, bonds, guess_x, delta, mode="fixed", delta=delta, lu=lu,
                            **solve_kw)
-    except ConvergenceError:
-        pass
+    except ConvergenceError as err:
+        last = err
     state, step = start, abs(delta - start.delta) / 2
     for _ in range(max_substeps):
         dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
@@ -330,13 +331,13 @@ def _at_depth(hs: HalfSpace, bonds: BondedSet, guess_x: np.ndarray, delta: float
         try:
             state = solve_state(hs, bonds, state.x + (d_new - state.delta) * dxdd, d_new,
                                 mode="fixed", delta=d_new, lu=lu, **solve_kw)
-        except ConvergenceError:
-            step *= 0.5
+        except ConvergenceError as err:
+            last, step = err, step * 0.5
             continue
         if d_new == delta:
             return state
     raise ConvergenceError(f"fixed-contact state at delta = {delta:.4g} R not reached "
-                           f"in {max_substeps} sub-steps")
+                           f"in {max_substeps} sub-steps (last: {last})")
 
 
 def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k: float,
@@ -349,24 +350,25 @@ def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k:
     step halved after each failure.  (Extrapolating earlier unloaded states
     instead would put the new bond where it sat under load while its
     neighbours sit unloaded: a kink that inverts cells when s is large.)"""
-    state, step = loaded, np.inf
+    state, step, last = loaded, np.inf, None
     for _ in range(max_substeps):
         target = state.delta - state.load / k
         if abs(target - state.delta) <= step:
             try:
                 return solve_state(hs, bonds, state.x + (target - state.delta) * rate, target,
                                    mode="load", load=0.0, lu=lu, **solve_kw)
-            except ConvergenceError:
-                step = 0.5 * abs(target - state.delta)
+            except ConvergenceError as err:
+                last, step = err, 0.5 * abs(target - state.delta)
                 continue
         d_new = state.delta + np.sign(target - state.delta) * step
         try:
             state = solve_state(hs, bonds, state.x + (d_new - state.delta) * rate, d_new,
                                 mode="fixed", delta=d_new, lu=lu, **solve_kw)
             rate, k, lu = fixed_contact_tangent(hs, bonds, state)
-        except ConvergenceError:
-            step *= 0.5
-    raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps")
+        except ConvergenceError as err:
+            last, step = err, step * 0.5
+    raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps "
+                           f"(last: {last})")
 
 
 def _gap_of(hs: HalfSpace, state: State, node: int) -> float:
