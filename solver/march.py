@@ -79,8 +79,8 @@ class MarchResult:
     unload_P: np.ndarray
     profiles_r: np.ndarray     # (n, m) unloaded surface profile, current r
     profiles_z: np.ndarray
-    newton_iterations: np.ndarray  # per contact size: load + unload solves
-    factorizations: np.ndarray     # per contact size: LU factorisations
+    newton_iterations: np.ndarray  # per contact size: Newton iterations since the last one
+    factorizations: np.ndarray     # per contact size: LU factorisations since the last one
     n_dofs: int
     options: dict
     wall_time: float
@@ -122,6 +122,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     bonds.bond(seed, np.column_stack([hs.X[0, seed], -np.sqrt(1 - hs.X[0, seed] ** 2)]))
     k = seed.size
     profile_nodes = nodes[Xr <= options.profile_radius]
+    n_vertices = hs.mesh.p.shape[1]  # P2 numbering: vertices first, then edges
     solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton)
 
     rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
@@ -132,6 +133,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     w_load = None
     prev: tuple | None = None  # (loaded state after bonding, its path rate, stiffness, LU)
     phi_max = np.radians(phi_max_deg)
+    carry_its = carry_fact = 0  # work of the mid-side steps, booked on the next record
     while k < nodes.size:
         node = nodes[k]
         try:
@@ -163,10 +165,23 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                     w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
             bonds.bond(node, offset)
             rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded)
+            if node >= n_vertices:
+                carry_its += loaded.iterations
+                carry_fact += loaded.factorizations + 1
+                # A mid-side node: bonded, but not a contact size of the
+                # table.  Unloading with the contact edge inside a P2 edge
+                # puts the edge singularity mid-element; with the edge on
+                # vertices only, every recorded state sees the same local
+                # discretisation (no vertex/mid-side alternation) and the
+                # march does half the unloading work.
+                prev = (loaded, rate, k_load, lu)
+                k += 1
+                continue
             unloaded = _unload(hs, bonds, loaded, rate, k_load, lu, solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
-            its = loaded.iterations + unloaded.iterations
-            n_fact = loaded.factorizations + unloaded.factorizations + 1
+            its = carry_its + loaded.iterations + unloaded.iterations
+            n_fact = carry_fact + loaded.factorizations + unloaded.factorizations + 1
+            carry_its = carry_fact = 0
             # Unloading curve at fixed contact, loaded -> unloaded: Hermite's
             # rule on the end slopes, or Simpson's on interior samples.
             ns = options.unload_samples
