@@ -42,14 +42,16 @@ class SolverOptions:
                   node on the axis.
     unload_samples: interior points solved on each unloading curve; the
                   unloading work is integrated by Simpson's rule over them
-                  (0: Hermite's rule on the end values and slopes, cheaper but
-                  1% off at s = 10, a/R = 0.8, where unloading is nonlinear).
+                  (odd counts use composite Simpson).  At s = 10, a/R = 0.95
+                  the sphere unloads from delta = 2.9 R to 0.65 R: work and
+                  energy then agree to 5.4e-4 with 3 samples, 5.5e-3 with 1
+                  (0: Hermite's rule on end values and slopes, 1% off).
     profile_radius: surface profiles are kept for r <= profile_radius R.
     """
 
     mesh: MeshOptions = MeshOptions()
     a_seed: float = 0.01
-    unload_samples: int = 1
+    unload_samples: int = 3
     xtol: float = 1e-10
     max_newton: int = 25
     profile_radius: float = 4.0

@@ -39,7 +39,7 @@ class MeshOptions:
     angle_growth: ratio of consecutive angular divisions, surface to axis.
     """
 
-    q: float = 1.03
+    q: float = 1.06
     r_inner: float = 2e-3
     r_fine: float = 1.6
     domain_radius: float | None = None

@@ -1,24 +1,24 @@
 """Energy release rate G = dGamma/dA (eq 11) from the march's Gamma(A), and the
 same local smoothing for the other outputs of a march.
 
-Differencing Gamma node by node is noisy: P2 vertex and mid-side nodes
-alternate along the surface, so consecutive contact sizes see slightly
-different discretisations (a +-0.5% alternation in d, for instance).
 Gamma(A) is smooth and power-law-like (Gamma ~ A^(5/2) for JKR, ~ A^2 for a
-liquid), so every quantity y(A) is taken from a local least-squares quadratic
-of ln y against ln A over a window spanning several vertex/mid-side periods:
+liquid), and the contact sizes of a march are geometrically spaced, so G is
+taken from a local least-squares quadratic of ln Gamma against ln A over
+2 HALF_WINDOW + 1 contact sizes (plain central differences of Gamma over the
+same spacing are 2% off at q = 1.08, a fit of ln Gamma is not):
 
     G = (Gamma / A) d ln Gamma / d ln A,
 
 and the root-mean-square residual of that fit is kept as the size of the
-node-to-node discretisation noise.
+step-to-step discretisation noise (about 1e-5 with the contact edge on
+vertices; 0.5% when mid-side nodes were recorded too).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-HALF_WINDOW = 4
+HALF_WINDOW = 3
 
 
 def local_loglog_fit(x: np.ndarray, y: np.ndarray, half_window: int = HALF_WINDOW):

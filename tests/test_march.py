@@ -1,8 +1,8 @@
 """Short marches on a coarse mesh (fast).  Oracles: JKR at s = 0, the liquid
-limit at large s, and the energy balance work = stored energy.  The coarse mesh
-(q = 1.08) over-estimates W by about 0.45 (q - 1) = 3.6% (README, mesh
-study), so the JKR tolerance here is 5%; the 2% check on the default mesh is
-in test_verification.py (slow)."""
+limit at large s, and the energy balance work = stored energy.  On this
+coarse mesh (q = 1.08) W is within 1% of JKR for a/R <= 0.15 (README, mesh
+study); the tolerance here is 2%, as on the default mesh in
+test_verification.py (slow)."""
 
 import numpy as np
 import pytest
@@ -28,7 +28,7 @@ def test_s0_matches_jkr_on_coarse_mesh(jkr_march):
     assert r.failure is None and r.phi.size >= 20
     sel = r.a_over_R > 0.05
     ratio = r.W_over_muR[sel] / jkr_work(r.a_over_R[sel])
-    assert np.all(np.abs(ratio - 1) < 0.05), ratio
+    assert np.all(np.abs(ratio - 1) < 0.02), ratio
 
 
 def test_work_integral_equals_stored_energy(jkr_march, liquid_march):

@@ -27,7 +27,7 @@ def past_seed(r):
 
 
 def test_jkr_at_s0():
-    r = march(0.0, 45.0)
+    r = march(0.0, 35.0)
     assert r.failure is None
     small = past_seed(r) & (r.a_over_R <= 0.2)
     np.testing.assert_allclose(r.W_over_muR[small], jkr_work(r.a_over_R[small]), rtol=0.02)
@@ -65,6 +65,18 @@ def test_style_eq12_at_intermediate_s(s):
 
 @pytest.mark.parametrize("s", [0.0, 1.0, 10.0, 50.0])
 def test_energy_balance(s):
-    r = march(s, 45.0 if s == 0 else 90.0)
+    r = march(s, 35.0 if s == 0 else 90.0)
     sel = past_seed(r)
     np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
+
+
+@pytest.mark.parametrize("s, a_check, phi_max", [(0.0, 0.4, 30.0), (10.0, 0.5, 33.0)])
+def test_mesh_convergence(s, a_check, phi_max):
+    """Halving q - 1 (2x finer cells at the contact edge, along and across the
+    surface) changes W/(mu R) at the contact size checked by less than 1%."""
+    from scipy.interpolate import CubicSpline
+    coarse = march(s, 35.0 if s == 0 else 90.0)  # the marches of the tests above
+    fine = march(s, phi_max, q=1 + (MeshOptions().q - 1) / 2)
+    w = [float(CubicSpline(np.log(r.a_over_R), r.W_over_muR)(np.log(a_check)))
+         for r in (coarse, fine)]
+    assert abs(w[0] / w[1] - 1) < 0.01
