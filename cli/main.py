@@ -62,8 +62,8 @@ def solve(
         typer.echo(f"{'phi[deg]':>9} {'a/R':>9} {'d/R':>10} {'W/muR':>11} {'W/sigma':>10} "
                    f"{'Gamma':>11} {'newton':>6}")
         for r in table:
-            ws = "inf" if r["W_over_sigma"] is None else f"{r['W_over_sigma']:.5f}"
-            typer.echo(f"{r['phi_deg']:9.3f} {r['a_over_R']:9.5f} {r['d_over_R']:10.6f} "
+            ws = "inf" if r["W_over_sigma"] is None else f"{r['W_over_sigma']:.5g}"
+            typer.echo(f"{r['phi_deg']:9.3f} {r['a_over_R']:9.5f} {r['d_over_R']:10.4e} "
                        f"{r['W_over_muR']:11.5e} {ws:>10} {r['Gamma']:11.4e} "
                        f"{r['newton_iterations']:6d}")
     if result.failure:
