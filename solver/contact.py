@@ -46,13 +46,6 @@ class BondedSet:
         self.version = 0
         self._rebuild()
 
-    def copy(self) -> "BondedSet":
-        other = object.__new__(BondedSet)
-        other.__dict__.update(self.__dict__)
-        other.nodes, other.offsets = self.nodes.copy(), self.offsets.copy()
-        other._rebuild()
-        return other
-
     def bond(self, nodes: np.ndarray, offsets: np.ndarray) -> None:
         self.nodes = np.concatenate([self.nodes, np.atleast_1d(nodes)])
         self.offsets = np.vstack([self.offsets, np.atleast_2d(offsets)])

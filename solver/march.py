@@ -19,11 +19,11 @@ contact size a triad (a/R, W/(mu R), W/sigma), (d/R, W/(mu R), W/sigma).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, asdict
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .contact import BondedSet, polar_angle, sphere_centre
+from .contact import BondedSet, gap, polar_angle, sphere_centre
 from .equilibrium import ConvergenceError, State, fixed_contact_tangent, solve_state
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
@@ -87,7 +87,6 @@ class MarchResult:
     options: dict
     wall_time: float
     failure: str | None = None
-    timings: dict = field(default_factory=dict)
 
     @property
     def W_over_muR(self) -> np.ndarray:
@@ -389,8 +388,7 @@ def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k:
 
 
 def _gap_of(hs: HalfSpace, state: State, node: int) -> float:
-    pos = hs.positions(state.x, np.array([node]))[0]
-    return float(np.hypot(pos[0], pos[1] - sphere_centre(state.delta)[1]) - 1.0)
+    return gap(hs.positions(state.x, np.array([node]))[0], state.delta)
 
 
 def _hermite(d0: float, d1: float, p0: float, p1: float, k0: float, k1: float) -> float:
