@@ -99,10 +99,9 @@ class Bulk:
         Kup = -np.einsum("eqa,eqb->eab", dJB * self.dV[:, :, None], self.psi)
         return Kuu, Kup
 
-    def tangent_entries(self, x: np.ndarray):
-        """(rows, cols, values) of the bulk tangent, without the zero p-p block."""
-        Kuu, Kup = self.local_tangents(x)
-        return self.pattern()[0], self.pattern()[1], self._pack(Kuu, Kup)
+    def tangent_values(self, x: np.ndarray) -> np.ndarray:
+        """Entries of the bulk tangent in the order of pattern() (no p-p block)."""
+        return self._pack(*self.local_tangents(x))
 
     def pattern(self):
         if not hasattr(self, "_pattern"):

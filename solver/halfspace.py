@@ -91,6 +91,6 @@ class HalfSpace:
         return R
 
     def tangent(self, x: np.ndarray):
-        _, _, vb = self.bulk.tangent_entries(x)
+        vb = self.bulk.tangent_values(x)
         vs = self.s * self.surface.local_hessians(x).ravel()
         return self.pattern.csr(np.concatenate([vb, vs]))

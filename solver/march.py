@@ -112,13 +112,13 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
               options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact from the seed to the contact angle phi_max_deg."""
     validate(s, phi_max_deg)
+    if options.a_seed >= 0.5:
+        raise ValueError("a_seed must be < 0.5 R")
     t_start = time.perf_counter()
     hs = HalfSpace(s, options.mesh)
     bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
     nodes = hs.surface_nodes
     Xr = hs.X[0, nodes]
-    if options.a_seed >= 0.5:
-        raise ValueError("a_seed must be < 0.5 R")
     seed = nodes[Xr <= max(options.a_seed, 0.0)]
     bonds.bond(seed, np.column_stack([hs.X[0, seed], -np.sqrt(1 - hs.X[0, seed] ** 2)]))
     k = seed.size
