@@ -1,0 +1,154 @@
+"""What a sweep computes: the grid of parameter points and the solver settings.
+
+A sweep is a set of *points* (today: values of s = sigma/(mu R)), each one
+solver march, plus the settings every march shares (the largest contact size
+a_max, the mesh and Newton options).  Points are dicts of named parameters so
+that later dimensions (Poisson's ratio, layer thickness h/R, ...) add a name,
+not a new code path: the store, the resume logic and the triads carry
+whatever names a point has.
+
+The contact sizes of a march are the mesh's surface vertices from the seeded
+patch (a/R = a_seed) to a/R = a_max: the solver brings them into contact one
+by one, so their number is set by the mesh ratio q (about ln(a_max/a_seed) /
+ln q of them).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from contactst.solver import MeshOptions, SolverOptions
+
+PARAMETERS = ("s",)  # the sweep's dimensions, in order
+S_MAX = 1000.0
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep: its points and the settings all marches share.
+
+    s_values: the s = sigma/(mu R) of the marches, sorted, unique, >= 0.
+    a_max:    the largest contact radius a/R of every march (<= 1: the
+              contact line at the sphere's equator).
+    solver:   mesh and Newton options (SolverOptions).
+    """
+
+    s_values: tuple[float, ...]
+    a_max: float = 1.0
+    solver: SolverOptions = field(default_factory=SolverOptions)
+
+    def __post_init__(self):
+        vals = tuple(sorted({float(v) for v in self.s_values}))
+        if not vals:
+            raise ValueError("the sweep has no s values")
+        bad = [v for v in vals if not math.isfinite(v) or v < 0 or v > S_MAX]
+        if bad:
+            raise ValueError(f"s = sigma/(mu R) must be finite and in [0, {S_MAX:g}]; got {bad}")
+        if not math.isfinite(self.a_max) or not 0 < self.a_max <= 1:
+            raise ValueError(f"a_max = a/R must be in (0, 1] (1: contact line at the equator), "
+                             f"got {self.a_max}")
+        if self.a_max <= self.solver.a_seed:
+            raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
+                             f"a_seed = {self.solver.a_seed}")
+        object.__setattr__(self, "s_values", vals)
+
+    @property
+    def phi_max_deg(self) -> float:
+        """Contact-line polar angle of a_max (a = R sin phi below the equator)."""
+        return math.degrees(math.asin(self.a_max))
+
+    def points(self) -> list[dict]:
+        return [{"s": s} for s in self.s_values]
+
+    def contact_sizes_estimate(self) -> int:
+        q = self.solver.mesh.q
+        return int(round(math.log(self.a_max / max(self.solver.a_seed, 1e-3)) / math.log(q)))
+
+    def as_dict(self) -> dict:
+        """Everything that fixes the results (the key a resumed sweep must match)."""
+        return {"parameters": list(PARAMETERS), "s_values": list(self.s_values),
+                "a_max": self.a_max, "solver": self.solver.as_dict()}
+
+    def to_json(self) -> str:
+        return json.dumps(self.as_dict(), sort_keys=True)
+
+    @classmethod
+    def from_json(cls, text: str) -> "SweepSpec":
+        d = json.loads(text)
+        solver = dict(d["solver"])
+        mesh = MeshOptions(**solver.pop("mesh"))
+        return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
+                   solver=SolverOptions(mesh=mesh, **solver))
+
+
+def point_label(index: int, point: dict) -> str:
+    """Name of a point's group in the store: sorts in grid order, readable."""
+    return f"{index:03d}_" + "_".join(f"{k}={v:g}" for k, v in point.items())
+
+
+# --- presets ---------------------------------------------------------------
+
+PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+
+
+def preset(name: str) -> SweepSpec:
+    """The named grids.
+
+    quick:      four s values to a/R = 0.5 on a coarse mesh (q = 1.15:
+                about 23 contact sizes per march; at s = 0 W is 2.1% above
+                JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
+                the converged mesh), to try the tool and for CI;
+    published:  the grid of the shipped table, at the converged default
+                mesh (q = 1.06: about 80 contact sizes per march).
+    """
+    if name == "quick":
+        return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0), a_max=0.5,
+                         solver=SolverOptions(mesh=MeshOptions(q=1.15), a_seed=0.02))
+    if name == "published":
+        return SweepSpec(s_values=PUBLISHED_S, a_max=1.0, solver=SolverOptions())
+    raise ValueError(f"unknown preset {name!r}; choose 'quick' or 'published'")
+
+
+PRESETS = ("quick", "published")
+
+
+def parse_s_values(items: list[str]) -> tuple[float, ...]:
+    """s values from the command line: numbers, comma lists ('0,0.1,1') and
+    log ranges 'log:START:STOP:N' (N values from START to STOP, both > 0)."""
+    out: list[float] = []
+    for item in items:
+        for part in item.split(","):
+            part = part.strip()
+            if not part:
+                continue
+            if part.startswith("log:"):
+                fields = part[4:].split(":")
+                if len(fields) != 3:
+                    raise ValueError(f"log range {part!r} must read log:START:STOP:N")
+                try:
+                    lo, hi, n = float(fields[0]), float(fields[1]), int(fields[2])
+                except ValueError:
+                    raise ValueError(f"log range {part!r} must read log:START:STOP:N "
+                                     "with numbers START, STOP and a whole N") from None
+                if not (lo > 0 and hi > lo and n >= 2):
+                    raise ValueError(f"log range {part!r}: need 0 < START < STOP and N >= 2")
+                out.extend(float(v) for v in np.geomspace(lo, hi, n))
+            else:
+                try:
+                    out.append(float(part))
+                except ValueError:
+                    raise ValueError(f"s value {part!r} is not a number") from None
+    return tuple(out)
+
+
+def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None) -> SweepSpec:
+    """The spec with the command line's explicit choices put in."""
+    solver = spec.solver
+    if q is not None:
+        solver = replace(solver, mesh=replace(solver.mesh, q=q))
+    return SweepSpec(s_values=spec.s_values if s_values is None else s_values,
+                     a_max=spec.a_max if a_max is None else a_max, solver=solver)

@@ -1,0 +1,88 @@
+"""What a sweep tells its user: the grid before work starts, a progress bar
+(jobs done, elapsed, ETA) on a terminal, one line per finished grid point."""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+
+from .grid import SweepSpec
+
+
+def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
+             scheduler: str | None) -> str:
+    s_list = ", ".join(f"{s:g}" for s in spec.s_values)
+    m = spec.solver.mesh
+    workers = (f"Dask cluster at {scheduler}" if backend == "dask" else
+               f"{os.cpu_count() if jobs == -1 else jobs} worker process(es)")
+    return "\n".join([
+        f"contactst sweep -> {output}  (preset {preset}; every quantity dimensionless)",
+        f"  s = sigma/(mu R): {s_list}  ({len(spec.s_values)} marches)",
+        f"  contact sizes: every surface vertex from a/R = {spec.solver.a_seed:g} to "
+        f"{spec.a_max:g} (contact line up to {spec.phi_max_deg:.1f} deg), about "
+        f"{spec.contact_sizes_estimate()} per march",
+        f"  mesh: ring ratio q = {m.q:g}, domain radius max(200, 50 s) R"
+        if m.domain_radius is None else f"  mesh: ring ratio q = {m.q:g}, domain radius {m.domain_radius:g} R",
+        f"  run on: {workers}",
+    ])
+
+
+def format_record(record: dict) -> str:
+    """One line per finished grid point, for the log."""
+    p = ", ".join(f"{k} = {v:g}" for k, v in record["point"].items())
+    r = record["result"]
+    if r is None:
+        return f"{p}: FAILED after {record['wall_time']:.0f} s: {record['failure'].splitlines()[0]}"
+    a = r.a_over_R.max() if r.a_over_R.size else math.nan
+    line = f"{p}: {r.phi.size} contact sizes to a/R = {a:.3f}, {record['wall_time']:.0f} s"
+    if record["status"] != "complete":
+        line += f"; stopped early: {record['failure']}"
+    return line
+
+
+class SweepProgress:
+    """A rich progress bar on stderr when stderr is a terminal (off otherwise,
+    so logs stay clean), and one line per finished point unless quiet."""
+
+    def __init__(self, enabled: bool = True, log: bool = True):
+        self.enabled, self.log = enabled, log
+        self._bar = None
+        self._task = None
+
+    def __enter__(self):
+        if self.enabled and sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                       TimeElapsedColumn, TimeRemainingColumn)
+
+            self._bar = Progress(TextColumn("marches"), BarColumn(), MofNCompleteColumn(),
+                                 TextColumn("elapsed"), TimeElapsedColumn(),
+                                 TextColumn("ETA"), TimeRemainingColumn(),
+                                 console=Console(stderr=True))
+            self._bar.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self._bar is not None:
+            self._bar.__exit__(*exc)
+        return False
+
+    def start(self, pending: int, total: int) -> None:
+        if self.log and total > pending:
+            self._print(f"resuming: {total - pending} of {total} grid points already stored; "
+                        f"computing {pending}")
+        if self._bar is not None:
+            self._task = self._bar.add_task("sweep", total=pending)
+
+    def record(self, record: dict) -> None:
+        if self.log:
+            self._print(format_record(record))
+        if self._bar is not None:
+            self._bar.advance(self._task)
+
+    def _print(self, text: str) -> None:
+        if self._bar is not None:
+            self._bar.console.print(text, markup=False, highlight=False)
+        else:
+            print(text, file=sys.stderr, flush=True)

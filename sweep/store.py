@@ -1,0 +1,281 @@
+"""The sweep file (HDF5): layout, validation and atomic updates.
+
+Layout (every quantity dimensionless; lengths over R, W over mu R or sigma,
+Gamma over mu R^3, loads over mu R^2)::
+
+    /                       attrs: format = "contactst-sweep", format_version,
+                            sweep_spec (JSON: grid, a_max, solver and mesh
+                            options), parameters (names of the grid's
+                            dimensions), definitions, units, contactst_version,
+                            git_commit, library versions, created, updated
+    /grid/s                 (n_points,) the grid, in order
+    /marches/<NNN>_s=<s>    one group per finished grid point
+        attrs: s, status ("complete" | "partial" | "failed"), failure,
+               wall_time [s], started, finished, host, pid, n_dofs,
+               domain_radius, contactst_version, git_commit
+        phi, a_over_R, area, d_over_R, d_raw, d_noise, W_over_muR,
+        W_over_sigma, Gamma, Gamma_work, G, G_noise, newton_iterations,
+        factorizations              (n_sizes,)
+        load_delta, load_P          (n_sizes,)  loading curve
+        unload_delta, unload_P      (n_sizes, k) unloading curves
+        profiles_r, profiles_z      (n_sizes, m) unloaded surface profiles
+    /triads/contact_radius  (N, 3) a/R, W/(mu R), W/sigma   attrs: columns
+    /triads/depth           (N, 3) d/R, W/(mu R), W/sigma   attrs: columns
+    /triads/parameters      (N, P) the point each row came from (s)
+    /triads/phi_deg         (N,)   contact-line polar angle of each row
+
+W/sigma is +inf at s = 0 (IEEE infinity).  The triads are rebuilt from the
+march groups at every update, so they always match them.
+
+Atomicity: every update copies the file, changes the copy and renames it over
+the original (os.replace), so the file on disk is always a complete, valid
+sweep file, whatever kills the writer.  Only the parent process writes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from . import provenance
+from .grid import PARAMETERS, SweepSpec, point_label
+
+FORMAT = "contactst-sweep"
+FORMAT_VERSION = 1
+
+DEFINITIONS = {
+    "s": "sigma/(mu R)",
+    "a_over_R": "contact radius a over sphere radius R (unloaded equilibrium)",
+    "d_over_R": "depth of the sphere's lowest point below the undeformed surface, over R",
+    "W_over_muR": "work of adhesion W over mu R: equilibrium W = G = dGamma/dA",
+    "W_over_sigma": "work of adhesion over surface tension (inf at s = 0)",
+    "phi": "polar angle of the contact line on the sphere, rad (deg in /triads/phi_deg)",
+    "area": "contact area on the sphere over R^2, 2 pi (1 - cos phi)",
+    "Gamma": "stored energy U_E + sigma (A_gel - A_gel,0) of the unloaded state, over mu R^3",
+    "Gamma_work": "load/unload work integral (eq 10), over mu R^3",
+    "G": "energy release rate dGamma/dA over mu R",
+    "load_delta": "sphere displacement delta over R on the loading curve",
+    "load_P": "load P over mu R^2 on the loading curve",
+}
+
+MARCH_FIELDS = {  # dataset name -> MarchResult attribute
+    "phi": "phi", "a_over_R": "a_over_R", "area": "area", "d_over_R": "d_over_R",
+    "d_raw": "d_raw", "d_noise": "d_noise", "W_over_muR": "W_over_muR",
+    "W_over_sigma": "W_over_sigma", "Gamma": "gamma_energy", "Gamma_work": "gamma_work",
+    "G": "G", "G_noise": "G_noise", "newton_iterations": "newton_iterations",
+    "factorizations": "factorizations", "load_delta": "load_delta", "load_P": "load_P",
+    "unload_delta": "unload_delta", "unload_P": "unload_P",
+    "profiles_r": "profiles_r", "profiles_z": "profiles_z",
+}
+
+
+class StoreError(Exception):
+    """The output file cannot be used (foreign, corrupt, or another sweep's)."""
+
+
+def open_for_sweep(path: Path, spec: SweepSpec, overwrite: bool = False) -> set[str]:
+    """Make `path` a sweep file of `spec`; return the labels already stored.
+
+    A missing file is created.  An existing one must be a contactst sweep file
+    of the same spec (same grid, contact range and solver options), else it
+    is refused untouched, unless `overwrite` (then it is replaced, once, by an
+    empty sweep file of the new spec)."""
+    path = Path(path)
+    _remove_stale_temporaries(path)
+    if path.exists() and not overwrite:
+        stored_spec, done = _inspect(path)
+        if stored_spec != spec.as_dict():
+            raise StoreError(f"{path} holds a different sweep: " + _spec_difference(
+                stored_spec, spec.as_dict()) + ". Choose another output file, or pass "
+                "--overwrite to replace it.")
+        return done
+    if path.exists():
+        _inspect_is_ours_or_hdf5(path)
+    _replace(path, lambda f: _initialise(f, spec), start_empty=True)
+    return set()
+
+
+def write_march(path: Path, index: int, point: dict, record: dict) -> None:
+    """Add one finished grid point (a record from runner.run_point) atomically."""
+    label = point_label(index, point)
+
+    def update(f: h5py.File) -> None:
+        marches = f.require_group("marches")
+        if label in marches:
+            del marches[label]
+        g = marches.create_group(label)
+        for k, v in point.items():
+            g.attrs[k] = v
+        for k in ("status", "wall_time", "started", "finished", "host", "pid"):
+            g.attrs[k] = record[k]
+        g.attrs["failure"] = record["failure"] or ""
+        for k, v in provenance.software().items():
+            g.attrs[k] = v
+        result = record["result"]
+        if result is not None:
+            g.attrs["n_dofs"] = result.n_dofs
+            g.attrs["domain_radius"] = result.options["domain_radius"]
+            for name, attr in MARCH_FIELDS.items():
+                g.create_dataset(name, data=np.asarray(getattr(result, attr)))
+        _rebuild_triads(f)
+        f.attrs["updated"] = provenance.now()
+
+    _replace(path, update)
+
+
+def stored_labels(path: Path) -> set[str]:
+    return _inspect(Path(path))[1]
+
+
+def read_status(path: Path) -> list[dict]:
+    """One dict per stored grid point: label, parameters, status, failure, wall time."""
+    out = []
+    with h5py.File(path, "r") as f:
+        for label, g in f.get("marches", {}).items():
+            row = {"label": label, "status": str(g.attrs["status"]),
+                   "failure": str(g.attrs["failure"]), "wall_time": float(g.attrs["wall_time"]),
+                   "n_sizes": int(g["phi"].shape[0]) if "phi" in g else 0}
+            row.update({k: float(g.attrs[k]) for k in PARAMETERS})
+            out.append(row)
+    return out
+
+
+# --- internals ---------------------------------------------------------------
+
+def _initialise(f: h5py.File, spec: SweepSpec) -> None:
+    f.attrs["format"] = FORMAT
+    f.attrs["format_version"] = FORMAT_VERSION
+    f.attrs["sweep_spec"] = spec.to_json()
+    f.attrs["parameters"] = list(PARAMETERS)
+    f.attrs["definitions"] = json.dumps(DEFINITIONS, sort_keys=True)
+    f.attrs["units"] = ("dimensionless: lengths over R, W over mu R (W_over_muR) or sigma "
+                        "(W_over_sigma), energies over mu R^3, loads over mu R^2, angles in "
+                        "rad unless named _deg; wall_time in seconds")
+    for k, v in provenance.software().items():
+        f.attrs[k] = v
+    f.attrs["created"] = provenance.now()
+    f.attrs["updated"] = f.attrs["created"]
+    grid = f.create_group("grid")
+    grid.create_dataset("s", data=np.asarray(spec.s_values, float))
+    f.create_group("marches")
+    _rebuild_triads(f)
+
+
+def _rebuild_triads(f: h5py.File) -> None:
+    a_rows, d_rows, params, phis = [], [], [], []
+    for _, g in sorted(f["marches"].items()):
+        if "G" not in g:
+            continue
+        W_mu, W_sig = g["W_over_muR"][()], g["W_over_sigma"][()]
+        ok = np.isfinite(W_mu)
+        n = int(ok.sum())
+        a_rows.append(np.column_stack([g["a_over_R"][()][ok], W_mu[ok], W_sig[ok]]))
+        d_rows.append(np.column_stack([g["d_over_R"][()][ok], W_mu[ok], W_sig[ok]]))
+        params.append(np.tile([float(g.attrs[k]) for k in PARAMETERS], (n, 1)))
+        phis.append(np.degrees(g["phi"][()][ok]))
+
+    def stack(rows, width):
+        return np.vstack(rows) if rows else np.empty((0, width))
+
+    if "triads" in f:
+        del f["triads"]
+    t = f.create_group("triads")
+    for name, rows, first in (("contact_radius", a_rows, "a_over_R"), ("depth", d_rows, "d_over_R")):
+        ds = t.create_dataset(name, data=stack(rows, 3))
+        ds.attrs["columns"] = [first, "W_over_muR", "W_over_sigma"]
+    ds = t.create_dataset("parameters", data=stack(params, len(PARAMETERS)))
+    ds.attrs["columns"] = list(PARAMETERS)
+    t.create_dataset("phi_deg", data=np.concatenate(phis) if phis else np.empty(0))
+
+
+def _inspect(path: Path) -> tuple[dict, set[str]]:
+    """The stored spec and labels of a sweep file; StoreError if it is not one."""
+    try:
+        f = h5py.File(path, "r")
+    except OSError as err:
+        raise StoreError(f"{path} exists and is not a readable HDF5 file ({err}); "
+                         "refusing to touch it") from None
+    with f:
+        if f.attrs.get("format") != FORMAT or "sweep_spec" not in f.attrs:
+            raise StoreError(f"{path} is an HDF5 file but not a contactst sweep file; "
+                             "refusing to touch it")
+        version = int(f.attrs.get("format_version", -1))
+        if version != FORMAT_VERSION:
+            raise StoreError(f"{path} has sweep format version {version}; this contactst "
+                             f"writes version {FORMAT_VERSION}")
+        spec = json.loads(f.attrs["sweep_spec"])
+        done = set(f["marches"].keys()) if "marches" in f else set()
+    return spec, done
+
+
+def _inspect_is_ours_or_hdf5(path: Path) -> None:
+    """--overwrite replaces only a sweep file: never an unrelated file by mistake."""
+    _inspect(path)
+
+
+def _spec_difference(old: dict, new: dict) -> str:
+    diffs = []
+    for key in sorted(set(old) | set(new)):
+        a, b = old.get(key), new.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            for sub in sorted(set(a) | set(b)):
+                if a.get(sub) != b.get(sub):
+                    diffs.append(f"{key}.{sub}: file {a.get(sub)!r}, now {b.get(sub)!r}")
+        elif a != b:
+            diffs.append(f"{key}: file {a!r}, now {b!r}")
+    return "; ".join(diffs) or "the specs differ"
+
+
+def _temporary(path: Path) -> Path:
+    return path.with_name(f".{path.name}.{os.getpid()}.tmp")
+
+
+def _remove_stale_temporaries(path: Path) -> None:
+    for p in path.parent.glob(f".{path.name}.*.tmp"):
+        try:
+            pid = int(p.name.rsplit(".", 2)[-2])
+        except ValueError:
+            continue
+        if not _alive(pid):
+            p.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _replace(path: Path, update, start_empty: bool = False) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = _temporary(path)
+    try:
+        if path.exists() and not start_empty:
+            shutil.copyfile(path, tmp)
+        else:
+            tmp.unlink(missing_ok=True)
+        with h5py.File(tmp, "a" if not start_empty else "w") as f:
+            update(f)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    try:
+        dir_fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
+    except OSError:
+        pass

@@ -1,0 +1,269 @@
+"""The sweep: HDF5 layout read with plain h5py, resume after a real kill,
+failures recorded, foreign files refused, Dask equal to the local backend.
+
+Every sweep here is tiny (a/R <= 0.06 on the coarse quick mesh, ~3 s per
+march): these tests are about the store and the scheduling, not the physics
+(which test_march.py and test_verification.py check against theory)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from contactst.cli.main import app
+from contactst.sweep import StoreError, parse_s_values, preset, run_sweep, with_overrides
+from contactst.sweep.grid import SweepSpec
+
+TINY_S = (0.0, 0.5, 1.0, 2.0)
+TINY_ARGS = ["--preset", "quick", "--s", ",".join(map(str, TINY_S)), "--a-max", "0.06"]
+
+
+def tiny_spec(s_values=TINY_S) -> SweepSpec:
+    return with_overrides(preset("quick"), s_values=s_values, a_max=0.06)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    """An uninterrupted tiny sweep, computed in this process."""
+    path = tmp_path_factory.mktemp("ref") / "ref.h5"
+    summary = run_sweep(tiny_spec(), path, jobs=1)
+    assert not summary.interrupted and len(summary.finished) == len(TINY_S)
+    return path
+
+
+def march_content(path: Path) -> dict:
+    """Every dataset of the file (marches, triads, grid) by name."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()])
+                     if isinstance(obj, h5py.Dataset) else None)
+    return out
+
+
+def assert_same_content(a: Path, b: Path) -> None:
+    ca, cb = march_content(a), march_content(b)
+    assert sorted(ca) == sorted(cb)
+    for name in ca:
+        np.testing.assert_allclose(cb[name], ca[name], rtol=1e-9, atol=0, err_msg=name)
+
+
+# --- layout ---------------------------------------------------------------------
+
+def test_layout_read_with_plain_h5py(reference):
+    with h5py.File(reference, "r") as f:
+        assert f.attrs["format"] == "contactst-sweep"
+        for key in ("contactst_version", "git_commit", "created", "updated", "units",
+                    "definitions", "sweep_spec", "numpy", "scikit_fem"):
+            assert key in f.attrs, key
+        spec = json.loads(f.attrs["sweep_spec"])
+        assert spec["s_values"] == list(TINY_S) and spec["solver"]["mesh"]["q"] == 1.15
+        np.testing.assert_array_equal(f["grid/s"][()], TINY_S)
+        groups = sorted(f["marches"])
+        assert [float(f["marches"][g].attrs["s"]) for g in groups] == list(TINY_S)
+        rows_a, rows_d = f["triads/contact_radius"][()], f["triads/depth"][()]
+        assert list(f["triads/contact_radius"].attrs["columns"]) == ["a_over_R", "W_over_muR", "W_over_sigma"]
+        assert list(f["triads/depth"].attrs["columns"]) == ["d_over_R", "W_over_muR", "W_over_sigma"]
+        params = f["triads/parameters"][()]
+        n = 0
+        for g in groups:
+            grp = f["marches"][g]
+            assert grp.attrs["status"] == "complete" and grp.attrs["wall_time"] > 0
+            m = grp["phi"].shape[0]
+            assert m >= 7  # enough contact sizes for the G fit
+            s = float(grp.attrs["s"])
+            np.testing.assert_array_equal(rows_a[n:n + m, 0], grp["a_over_R"][()])
+            np.testing.assert_array_equal(rows_d[n:n + m, 0], grp["d_over_R"][()])
+            np.testing.assert_array_equal(rows_a[n:n + m, 1], grp["G"][()])
+            np.testing.assert_array_equal(params[n:n + m, 0], s)
+            if s == 0:
+                assert np.all(np.isinf(rows_a[n:n + m, 2]))
+            else:
+                np.testing.assert_allclose(rows_a[n:n + m, 2], grp["G"][()] / s, rtol=1e-15)
+            assert grp["unload_P"].shape == (m, grp["unload_delta"].shape[1])
+            assert grp["profiles_r"].shape == grp["profiles_z"].shape
+            n += m
+        assert rows_a.shape == (n, 3) == rows_d.shape
+
+
+# --- resume after interruption -------------------------------------------------------
+
+def _sweep_cmd(path: Path) -> list[str]:
+    return [sys.executable, "-m", "contactst.cli.main", "sweep", "-o", str(path), "--jobs", "1",
+            "--quiet", *TINY_ARGS]
+
+
+def _n_stored(path: Path) -> int:
+    try:
+        with h5py.File(path, "r") as f:
+            return len(f["marches"])
+    except (OSError, KeyError):
+        return 0
+
+
+def _run_until_stored(path: Path, n: int, sig: int) -> int:
+    """Start a real sweep process, send it `sig` once n points are stored."""
+    proc = subprocess.Popen(_sweep_cmd(path), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while _n_stored(path) < n and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the sweep finished before it could be interrupted"
+    proc.send_signal(sig)
+    proc.communicate(timeout=60)
+    return proc.returncode
+
+
+def test_killed_sweep_leaves_valid_file_and_resumes_to_same_content(tmp_path, reference):
+    path = tmp_path / "sweep.h5"
+    # Ctrl-C: a clean stop with what is finished, exit status 130.
+    assert _run_until_stored(path, 1, signal.SIGINT) == 130
+    n_after_int = _n_stored(path)
+    assert 1 <= n_after_int < len(TINY_S)
+    # kill -9 of the resumed run: no chance to clean up; the file stays valid.
+    assert _run_until_stored(path, n_after_int + 1, signal.SIGKILL) == -signal.SIGKILL
+    n_after_kill = _n_stored(path)
+    assert n_after_int < n_after_kill < len(TINY_S)
+    with h5py.File(path, "r") as f:  # valid, and its triads match its marches
+        assert f["triads/depth"].shape[0] == sum(f["marches"][g]["phi"].shape[0] for g in f["marches"])
+    done = subprocess.run(_sweep_cmd(path), capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert f"{len(TINY_S) - n_after_kill} computed now" in done.stdout
+    assert_same_content(reference, path)
+    assert not list(tmp_path.glob(".*.tmp"))  # the killed writer's temporary is gone
+
+
+def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
+    path = tmp_path / "copy.h5"
+    path.write_bytes(reference.read_bytes())
+    summary = run_sweep(tiny_spec(), path, jobs=1)
+    assert summary.finished == [] and summary.skipped == len(TINY_S)
+
+
+# --- refusals ----------------------------------------------------------------------------
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_changed_grid_is_refused_and_overwrite_replaces(reference, tmp_path):
+    path = tmp_path / "copy.h5"
+    path.write_bytes(reference.read_bytes())
+    before = _digest(path)
+    other = tiny_spec((0.0, 3.0))
+    with pytest.raises(StoreError, match="different sweep.*s_values"):
+        run_sweep(other, path, jobs=1)
+    assert _digest(path) == before
+    result = CliRunner().invoke(app, ["sweep", "-o", str(path), "--quiet", *TINY_ARGS,
+                                      "--mesh-ratio", "1.2"])
+    assert result.exit_code == 2 and "solver.mesh" in result.output and "--overwrite" in result.output
+    assert _digest(path) == before
+    run_sweep(with_overrides(other, s_values=(3.0,), a_max=0.05), path, jobs=1, overwrite=True)
+    with h5py.File(path, "r") as f:
+        assert [float(f["marches"][g].attrs["s"]) for g in f["marches"]] == [3.0]
+
+
+@pytest.mark.parametrize("kind", ["text", "foreign_hdf5", "truncated"])
+def test_foreign_or_corrupt_output_is_refused_untouched(tmp_path, reference, kind):
+    path = tmp_path / "out.h5"
+    if kind == "text":
+        path.write_text("a lab notebook, not a sweep\n")
+    elif kind == "foreign_hdf5":
+        with h5py.File(path, "w") as f:
+            f["data"] = np.arange(3)
+    else:
+        path.write_bytes(reference.read_bytes()[:2048])
+    before = _digest(path)
+    for overwrite in (False, True):
+        with pytest.raises(StoreError, match="refusing"):
+            run_sweep(tiny_spec(), path, jobs=1, overwrite=overwrite)
+        assert _digest(path) == before
+
+
+# --- failures are recorded and the sweep goes on --------------------------------------------
+
+def test_failing_march_is_recorded_and_reported(tmp_path, monkeypatch):
+    import contactst.solver as solver
+
+    real = solver.run_march
+
+    def flaky(s, phi_max_deg, options, progress=None):
+        if s == 0.5:
+            raise MemoryError("injected: out of memory")
+        r = real(s, phi_max_deg, options, progress)
+        if s == 1.0:
+            r.failure = "injected: stopped early"
+        return r
+
+    monkeypatch.setattr(solver, "run_march", flaky)
+    path = tmp_path / "f.h5"
+    result = CliRunner().invoke(app, ["sweep", "-o", str(path), "--jobs", "1", "--quiet",
+                                      *TINY_ARGS[:3], "0,0.5,1", "--a-max", "0.06"])
+    assert result.exit_code == 1
+    assert "s = 0.5: failed" in result.output and "MemoryError" in result.output
+    assert "s = 1: partial" in result.output and "stopped early" in result.output
+    with h5py.File(path, "r") as f:
+        st = {float(g.attrs["s"]): (g.attrs["status"], g.attrs["failure"]) for g in f["marches"].values()}
+        assert st[0.0] == ("complete", "")
+        assert st[0.5][0] == "failed" and "out of memory" in st[0.5][1]
+        assert st[1.0] == ("partial", "injected: stopped early")
+        # the failed point has no rows; the partial one keeps its contact sizes
+        assert set(f["triads/parameters"][:, 0]) == {0.0, 1.0}
+
+
+# --- command line ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("args, message", [
+    (["--s", "-1"], "s = sigma/(mu R) must be"),
+    (["--s", "abc"], "not a number"),
+    (["--s", "log:1:0.1:3"], "0 < START < STOP"),
+    (["--a-max", "1.5"], "a_max"),
+    (["--jobs", "0"], "--jobs"),
+    (["--backend", "spark"], "--backend"),
+    (["--backend", "dask"], "--scheduler"),
+    (["--preset", "huge"], "unknown preset"),
+])
+def test_cli_refuses_bad_input(tmp_path, args, message):
+    result = CliRunner().invoke(app, ["sweep", "-o", str(tmp_path / "x.h5"), "--preset", "quick", *args])
+    assert result.exit_code == 2, result.output
+    assert message in result.output
+    assert not (tmp_path / "x.h5").exists()
+
+
+def test_grid_is_printed_before_work(tmp_path, reference):
+    path = tmp_path / "copy.h5"
+    path.write_bytes(reference.read_bytes())
+    result = CliRunner().invoke(app, ["sweep", "-o", str(path), *TINY_ARGS])
+    assert result.exit_code == 0, result.output
+    assert "s = sigma/(mu R): 0, 0.5, 1, 2" in result.output
+    assert "4 of 4 grid points" in result.output and "0 computed now" in result.output
+
+
+def test_parse_s_values():
+    assert parse_s_values(["0,0.1", "1"]) == (0.0, 0.1, 1.0)
+    vals = parse_s_values(["log:0.01:100:5"])
+    np.testing.assert_allclose(vals, [0.01, 0.1, 1, 10, 100])
+    assert SweepSpec(s_values=(1, 0, 1)).s_values == (0.0, 1.0)  # sorted, unique
+
+
+# --- Dask --------------------------------------------------------------------------------------
+
+def test_dask_local_cluster_gives_the_local_results(reference, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        path = tmp_path / "dask.h5"
+        summary = run_sweep(tiny_spec(), path, backend="dask", scheduler=cluster.scheduler_address)
+    assert len(summary.finished) == len(TINY_S)
+    hosts = {r["pid"] for r in summary.finished}
+    assert os.getpid() not in hosts  # computed on the cluster's workers
+    assert_same_content(reference, path)
