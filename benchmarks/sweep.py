@@ -1,0 +1,80 @@
+"""Benchmark: wall time of a sweep preset with 1 and with 2 worker processes.
+
+    python benchmarks/sweep.py [--preset quick|published] [--jobs 1 2] [--out FILE.json]
+
+Runs `contactst sweep --preset P --jobs N` from scratch for each N (a fresh
+file each time, in a temporary directory), prints the wall times and the
+speed-up, and checks that the files hold the same triads.  Each worker is
+limited to one BLAS thread, so N workers use N cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+
+def run(preset: str, jobs: int, path: Path) -> float:
+    env = os.environ | {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "contactst.cli.main", "sweep", "--preset", preset,
+                           "-o", str(path), "--jobs", str(jobs), "--quiet"],
+                          env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    sys.stdout.write(proc.stdout)
+    sys.stderr.write(proc.stderr)
+    if proc.returncode not in (0, 1):  # 1: some march stopped early; still a timing
+        raise SystemExit(f"sweep failed with exit status {proc.returncode}")
+    return wall
+
+
+def march_times(path: Path) -> dict:
+    with h5py.File(path, "r") as f:
+        return {f"s={float(g.attrs['s']):g}": round(float(g.attrs["wall_time"]), 1)
+                for g in f["marches"].values()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--preset", default="quick")
+    ap.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+
+    walls, files = {}, {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in args.jobs:
+            path = Path(tmp) / f"sweep-{n}.h5"
+            walls[n] = run(args.preset, n, path)
+            files[n] = path
+            print(f"--jobs {n}: {walls[n]:.1f} s wall", flush=True)
+        first = files[args.jobs[0]]
+        with h5py.File(first, "r") as f:
+            ref = f["triads/depth"][()]
+        for n, path in files.items():
+            with h5py.File(path, "r") as f:
+                np.testing.assert_allclose(f["triads/depth"][()], ref, rtol=1e-9)
+        per_march = march_times(first)
+    base = walls[args.jobs[0]]
+    result = {"preset": args.preset, "cores": os.cpu_count(), "host": platform.node(),
+              "date": time.strftime("%Y-%m-%d"),
+              "wall_s": {str(n): round(w, 1) for n, w in walls.items()},
+              "speedup": {str(n): round(base / w, 2) for n, w in walls.items()},
+              "march_wall_s_jobs1": per_march}
+    print(json.dumps(result, indent=1))
+    if args.out:
+        Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
