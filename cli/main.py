@@ -85,6 +85,10 @@ def sweep(
                                        help="s = sigma/(mu R) values instead of the preset's: "
                                             "numbers, comma lists '0,0.1,1', log ranges "
                                             "'log:0.01:100:9'; repeatable."),
+    holdout: list[str] = typer.Option(None, "--holdout-s",
+                                      help="s values of held-out marches (stored under /holdout, "
+                                           "on a mesh shifted by half a ring) to test the query "
+                                           "with; same forms as --s."),
     a_max: float = typer.Option(None, "--a-max",
                                 help="Largest contact radius a/R of every march, <= 1 "
                                      "(1 = contact line at the equator)."),
@@ -111,7 +115,8 @@ def sweep(
     try:
         spec = sweep_grid.preset(preset)
         spec = sweep_grid.with_overrides(
-            spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q)
+            spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q,
+            holdout_s=parse_s_values(holdout) if holdout else None)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
         if backend not in ("loky", "dask"):
@@ -137,17 +142,18 @@ def sweep(
     status = read_status(output)
     n_done = len(status)
     if summary.interrupted:
-        typer.echo(f"interrupted after {summary.wall_time:.0f} s: {n_done} of {summary.total} grid "
-                   f"points are stored in {output}; run the same command again to resume.", err=True)
+        typer.echo(f"interrupted after {summary.wall_time:.0f} s: {n_done} of {summary.total} "
+                   f"marches are stored in {output}; run the same command again to resume.", err=True)
         raise typer.Exit(130)
-    typer.echo(f"{n_done} of {summary.total} grid points in {output} "
+    typer.echo(f"{n_done} of {summary.total} marches in {output} "
                f"({len(summary.finished)} computed now in {summary.wall_time:.0f} s wall, "
                f"{summary.skipped} already there).")
     bad = [r for r in status if r["status"] != "complete"]
     if bad:
-        typer.echo(f"{len(bad)} grid point(s) did not reach a/R = {spec.a_max:g}:", err=True)
+        typer.echo(f"{len(bad)} march(es) did not reach a/R = {spec.a_max:g}:", err=True)
         for r in bad:
-            typer.echo(f"  s = {r['s']:g}: {r['status']}, {r['n_sizes']} contact sizes; "
+            held = " (held out)" if r["role"] == "holdout" else ""
+            typer.echo(f"  s = {r['s']:g}{held}: {r['status']}, {r['n_sizes']} contact sizes; "
                        f"{r['failure'].splitlines()[0] if r['failure'] else ''}", err=True)
         raise typer.Exit(1)
 

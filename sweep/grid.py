@@ -35,19 +35,27 @@ class SweepSpec:
     a_max:    the largest contact radius a/R of every march (<= 1: the
               contact line at the sphere's equator).
     solver:   mesh and Newton options (SolverOptions).
+    holdout_s: s values of held-out marches, stored apart from the table
+              (group /holdout) to test the query on data it never saw: at s
+              between the grid's, on a mesh shifted by half a ring
+              (holdout_solver) so that their contact sizes fall between the
+              table's too.
     """
 
     s_values: tuple[float, ...]
     a_max: float = 1.0
     solver: SolverOptions = field(default_factory=SolverOptions)
+    holdout_s: tuple[float, ...] = ()
 
     def __post_init__(self):
         vals = tuple(sorted({float(v) for v in self.s_values}))
         if not vals:
             raise ValueError("the sweep has no s values")
-        bad = [v for v in vals if not math.isfinite(v) or v < 0 or v > S_MAX]
+        held = tuple(sorted({float(v) for v in self.holdout_s}))
+        bad = [v for v in vals + held if not math.isfinite(v) or v < 0 or v > S_MAX]
         if bad:
             raise ValueError(f"s = sigma/(mu R) must be finite and in [0, {S_MAX:g}]; got {bad}")
+        object.__setattr__(self, "holdout_s", held)
         if not math.isfinite(self.a_max) or not 0 < self.a_max <= 1:
             raise ValueError(f"a_max = a/R must be in (0, 1] (1: contact line at the equator), "
                              f"got {self.a_max}")
@@ -64,6 +72,17 @@ class SweepSpec:
     def points(self) -> list[dict]:
         return [{"s": s} for s in self.s_values]
 
+    def jobs(self) -> list["Job"]:
+        """Every march of the sweep: the table's, then the held-out ones."""
+        return ([Job("marches", i, p) for i, p in enumerate(self.points())]
+                + [Job("holdout", i, {"s": s}) for i, s in enumerate(self.holdout_s)])
+
+    def solver_for(self, role: str) -> SolverOptions:
+        if role == "holdout":
+            m = self.solver.mesh
+            return replace(self.solver, mesh=replace(m, r_inner=m.r_inner * math.sqrt(m.q)))
+        return self.solver
+
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q
         return int(round(math.log(self.a_max / max(self.solver.a_seed, 1e-3)) / math.log(q)))
@@ -71,7 +90,8 @@ class SweepSpec:
     def as_dict(self) -> dict:
         """Everything that fixes the results (the key a resumed sweep must match)."""
         return {"parameters": list(PARAMETERS), "s_values": list(self.s_values),
-                "a_max": self.a_max, "solver": self.solver.as_dict()}
+                "a_max": self.a_max, "solver": self.solver.as_dict(),
+                "holdout_s": list(self.holdout_s)}
 
     def to_json(self) -> str:
         return json.dumps(self.as_dict(), sort_keys=True)
@@ -82,7 +102,8 @@ class SweepSpec:
         solver = dict(d["solver"])
         mesh = MeshOptions(**solver.pop("mesh"))
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
-                   solver=SolverOptions(mesh=mesh, **solver))
+                   solver=SolverOptions(mesh=mesh, **solver),
+                   holdout_s=tuple(d.get("holdout_s", ())))
 
 
 def point_label(index: int, point: dict) -> str:
@@ -90,9 +111,24 @@ def point_label(index: int, point: dict) -> str:
     return f"{index:03d}_" + "_".join(f"{k}={v:g}" for k, v in point.items())
 
 
+@dataclass(frozen=True)
+class Job:
+    """One march of a sweep: a table point ("marches") or a held-out one."""
+
+    role: str
+    index: int
+    point: dict
+
+    @property
+    def label(self) -> str:
+        """Its group's path in the store."""
+        return f"{self.role}/{point_label(self.index, self.point)}"
+
+
 # --- presets ---------------------------------------------------------------
 
 PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 3.0, 15.0, 70.0)  # one between each pair, roughly
 
 
 def preset(name: str) -> SweepSpec:
@@ -109,7 +145,8 @@ def preset(name: str) -> SweepSpec:
         return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0), a_max=0.5,
                          solver=SolverOptions(mesh=MeshOptions(q=1.15), a_seed=0.02))
     if name == "published":
-        return SweepSpec(s_values=PUBLISHED_S, a_max=1.0, solver=SolverOptions())
+        return SweepSpec(s_values=PUBLISHED_S, a_max=1.0, solver=SolverOptions(),
+                         holdout_s=PUBLISHED_HOLDOUT_S)
     raise ValueError(f"unknown preset {name!r}; choose 'quick' or 'published'")
 
 
@@ -145,10 +182,15 @@ def parse_s_values(items: list[str]) -> tuple[float, ...]:
     return tuple(out)
 
 
-def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None) -> SweepSpec:
+def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
+                   holdout_s=None) -> SweepSpec:
     """The spec with the command line's explicit choices put in."""
     solver = spec.solver
     if q is not None:
         solver = replace(solver, mesh=replace(solver.mesh, q=q))
+    # An explicit s grid is the user's own sweep: the preset's held-out
+    # marches (chosen between the preset's s values) do not carry over.
     return SweepSpec(s_values=spec.s_values if s_values is None else s_values,
-                     a_max=spec.a_max if a_max is None else a_max, solver=solver)
+                     a_max=spec.a_max if a_max is None else a_max, solver=solver,
+                     holdout_s=holdout_s if holdout_s is not None else
+                     spec.holdout_s if s_values is None else ())

@@ -19,6 +19,8 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
     return "\n".join([
         f"contactst sweep -> {output}  (preset {preset}; every quantity dimensionless)",
         f"  s = sigma/(mu R): {s_list}  ({len(spec.s_values)} marches)",
+        *([f"  held out (to test the query; mesh shifted by half a ring): s = "
+           + ", ".join(f"{s:g}" for s in spec.holdout_s)] if spec.holdout_s else []),
         f"  contact sizes: every surface vertex from a/R = {spec.solver.a_seed:g} to "
         f"{spec.a_max:g} (contact line up to {spec.phi_max_deg:.1f} deg), about "
         f"{spec.contact_sizes_estimate()} per march",
@@ -31,6 +33,8 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
 def format_record(record: dict) -> str:
     """One line per finished grid point, for the log."""
     p = ", ".join(f"{k} = {v:g}" for k, v in record["point"].items())
+    if record.get("role") == "holdout":
+        p += " (held out)"
     r = record["result"]
     if r is None:
         return f"{p}: FAILED after {record['wall_time']:.0f} s: {record['failure'].splitlines()[0]}"
@@ -70,7 +74,7 @@ class SweepProgress:
 
     def start(self, pending: int, total: int) -> None:
         if self.log and total > pending:
-            self._print(f"resuming: {total - pending} of {total} grid points already stored; "
+            self._print(f"resuming: {total - pending} of {total} marches already stored; "
                         f"computing {pending}")
         if self._bar is not None:
             self._task = self._bar.add_task("sweep", total=pending)

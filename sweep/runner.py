@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import Callable
 
 from . import provenance, store
-from .grid import SweepSpec, point_label
+from .grid import Job, SweepSpec
 
 
-def run_point(point: dict, spec_json: str) -> dict:
+def run_point(point: dict, spec_json: str, role: str = "marches") -> dict:
     """One grid point's march, in a worker.  Never raises: an exception
     becomes a 'failed' record carrying its message, so one bad point cannot
     stop the sweep."""
@@ -25,7 +25,7 @@ def run_point(point: dict, spec_json: str) -> dict:
     started, t0 = provenance.now(), time.perf_counter()
     result, failure = None, None
     try:
-        result = run_march(point["s"], spec.phi_max_deg, spec.solver)
+        result = run_march(point["s"], spec.phi_max_deg, spec.solver_for(role))
         failure = result.failure
         status = "complete" if failure is None else "partial"
     except Exception as err:  # noqa: BLE001 - recorded, reported, and the sweep goes on
@@ -33,7 +33,7 @@ def run_point(point: dict, spec_json: str) -> dict:
         failure = f"{type(err).__name__}: {err}"
         tb = traceback.format_exc(limit=3)
         failure += "\n" + tb[-2000:]
-    return {"point": point, "status": status, "failure": failure, "result": result,
+    return {"point": point, "role": role, "status": status, "failure": failure, "result": result,
             "wall_time": time.perf_counter() - t0, "started": started,
             "finished": provenance.now(), "host": provenance.host(), "pid": os.getpid()}
 
@@ -52,12 +52,12 @@ class SweepSummary:
         return [r for r in self.finished if r["status"] != "complete"]
 
 
-def pending_points(spec: SweepSpec, done_labels: set[str]) -> list[tuple[int, dict]]:
-    """Grid points still to compute, the most expensive first: larger s means a
+def pending_jobs(spec: SweepSpec, done_labels: set[str]) -> list[Job]:
+    """Marches still to compute, the most expensive first: larger s means a
     larger domain and slower Newton convergence, and starting the long jobs
     first keeps the last worker from finishing alone."""
-    todo = [(i, p) for i, p in enumerate(spec.points()) if point_label(i, p) not in done_labels]
-    return sorted(todo, key=lambda ip: -ip[1]["s"])
+    todo = [job for job in spec.jobs() if job.label not in done_labels]
+    return sorted(todo, key=lambda job: -job.point["s"])
 
 
 def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "loky",
@@ -74,15 +74,16 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
 
     path = Path(path)
     done = store.open_for_sweep(path, spec, overwrite=overwrite)
-    todo = pending_points(spec, done)
-    summary = SweepSummary(path=path, total=len(spec.points()), skipped=len(spec.points()) - len(todo))
+    todo = pending_jobs(spec, done)
+    total = len(spec.jobs())
+    summary = SweepSummary(path=path, total=total, skipped=total - len(todo))
     if on_start is not None:
         on_start(len(todo), summary.total)
     t0 = time.perf_counter()
     if not todo:
         return summary
     spec_json = spec.to_json()
-    tasks = (joblib.delayed(run_point)(p, spec_json) for _, p in todo)
+    tasks = (joblib.delayed(run_point)(job.point, spec_json, job.role) for job in todo)
     client = None
     try:
         if backend == "dask":
@@ -97,8 +98,7 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
         with config:
             results = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(tasks)
             for record in results:
-                index = _index_of(record["point"], todo)
-                store.write_march(path, index, record["point"], record)
+                store.write_march(path, _job_of(record, todo), record)
                 summary.finished.append(record)
                 if on_record is not None:
                     on_record(record)
@@ -111,11 +111,11 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
     return summary
 
 
-def _index_of(point: dict, todo: list[tuple[int, dict]]) -> int:
-    for i, p in todo:
-        if p == point:
-            return i
-    raise KeyError(point)  # pragma: no cover - a worker returns the point it was given
+def _job_of(record: dict, todo: list[Job]) -> Job:
+    for job in todo:
+        if job.point == record["point"] and job.role == record["role"]:
+            return job
+    raise KeyError(record["point"])  # pragma: no cover - a worker returns the point it was given
 
 
 def _dask_client(scheduler: str | None):

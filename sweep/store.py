@@ -9,10 +9,11 @@ Gamma over mu R^3, loads over mu R^2)::
                             dimensions), definitions, units, contactst_version,
                             git_commit, library versions, created, updated
     /grid/s                 (n_points,) the grid, in order
+    /grid/holdout_s         s of the held-out marches (may be empty)
     /marches/<NNN>_s=<s>    one group per finished grid point
         attrs: s, status ("complete" | "partial" | "failed"), failure,
                wall_time [s], started, finished, host, pid, n_dofs,
-               domain_radius, contactst_version, git_commit
+               domain_radius, solver_options (JSON), contactst_version, git_commit
         phi, a_over_R, area, d_over_R, d_raw, d_noise, W_over_muR,
         W_over_sigma, Gamma, Gamma_work, G, G_noise, newton_iterations,
         factorizations              (n_sizes,)
@@ -23,6 +24,9 @@ Gamma over mu R^3, loads over mu R^2)::
     /triads/depth           (N, 3) d/R, W/(mu R), W/sigma   attrs: columns
     /triads/parameters      (N, P) the point each row came from (s)
     /triads/phi_deg         (N,)   contact-line polar angle of each row
+    /holdout/<NNN>_s=<s>    held-out marches, laid out as /marches (not in
+                            the triads): s between the grid's, on a mesh
+                            shifted by half a ring, to test the query
 
 W/sigma is +inf at s = 0 (IEEE infinity).  The triads are rebuilt from the
 march groups at every update, so they always match them.
@@ -43,7 +47,7 @@ import h5py
 import numpy as np
 
 from . import provenance
-from .grid import PARAMETERS, SweepSpec, point_label
+from .grid import PARAMETERS, Job, SweepSpec
 
 FORMAT = "contactst-sweep"
 FORMAT_VERSION = 1
@@ -89,6 +93,10 @@ def open_for_sweep(path: Path, spec: SweepSpec, overwrite: bool = False) -> set[
     _remove_stale_temporaries(path)
     if path.exists() and not overwrite:
         stored_spec, done = _inspect(path)
+        # Read back through SweepSpec, so an option added to the solver since
+        # the file was written counts as its default (which keeps the old
+        # behaviour), not as a difference.
+        stored_spec = SweepSpec.from_json(json.dumps(stored_spec)).as_dict()
         if stored_spec != spec.as_dict():
             raise StoreError(f"{path} holds a different sweep: " + _spec_difference(
                 stored_spec, spec.as_dict()) + ". Choose another output file, or pass "
@@ -100,16 +108,14 @@ def open_for_sweep(path: Path, spec: SweepSpec, overwrite: bool = False) -> set[
     return set()
 
 
-def write_march(path: Path, index: int, point: dict, record: dict) -> None:
-    """Add one finished grid point (a record from runner.run_point) atomically."""
-    label = point_label(index, point)
+def write_march(path: Path, job: Job, record: dict) -> None:
+    """Add one finished march (a record from runner.run_point) atomically."""
 
     def update(f: h5py.File) -> None:
-        marches = f.require_group("marches")
-        if label in marches:
-            del marches[label]
-        g = marches.create_group(label)
-        for k, v in point.items():
+        if job.label in f:
+            del f[job.label]
+        g = f.create_group(job.label)
+        for k, v in job.point.items():
             g.attrs[k] = v
         for k in ("status", "wall_time", "started", "finished", "host", "pid"):
             g.attrs[k] = record[k]
@@ -120,6 +126,7 @@ def write_march(path: Path, index: int, point: dict, record: dict) -> None:
         if result is not None:
             g.attrs["n_dofs"] = result.n_dofs
             g.attrs["domain_radius"] = result.options["domain_radius"]
+            g.attrs["solver_options"] = json.dumps(result.options, sort_keys=True)
             for name, attr in MARCH_FIELDS.items():
                 g.create_dataset(name, data=np.asarray(getattr(result, attr)))
         _rebuild_triads(f)
@@ -128,16 +135,14 @@ def write_march(path: Path, index: int, point: dict, record: dict) -> None:
     _replace(path, update)
 
 
-def stored_labels(path: Path) -> set[str]:
-    return _inspect(Path(path))[1]
-
-
 def read_status(path: Path) -> list[dict]:
     """One dict per stored grid point: label, parameters, status, failure, wall time."""
     out = []
     with h5py.File(path, "r") as f:
-        for label, g in f.get("marches", {}).items():
-            row = {"label": label, "status": str(g.attrs["status"]),
+        groups = [(role, label, g) for role in ("marches", "holdout")
+                  for label, g in f.get(role, {}).items()]
+        for role, label, g in groups:
+            row = {"label": f"{role}/{label}", "role": role, "status": str(g.attrs["status"]),
                    "failure": str(g.attrs["failure"]), "wall_time": float(g.attrs["wall_time"]),
                    "n_sizes": int(g["phi"].shape[0]) if "phi" in g else 0}
             row.update({k: float(g.attrs[k]) for k in PARAMETERS})
@@ -163,6 +168,8 @@ def _initialise(f: h5py.File, spec: SweepSpec) -> None:
     grid = f.create_group("grid")
     grid.create_dataset("s", data=np.asarray(spec.s_values, float))
     f.create_group("marches")
+    f.create_group("holdout")
+    f["grid"].create_dataset("holdout_s", data=np.asarray(spec.holdout_s, float))
     _rebuild_triads(f)
 
 
@@ -209,7 +216,7 @@ def _inspect(path: Path) -> tuple[dict, set[str]]:
             raise StoreError(f"{path} has sweep format version {version}; this contactst "
                              f"writes version {FORMAT_VERSION}")
         spec = json.loads(f.attrs["sweep_spec"])
-        done = set(f["marches"].keys()) if "marches" in f else set()
+        done = {f"{role}/{name}" for role in ("marches", "holdout") for name in f.get(role, {})}
     return spec, done
 
 

@@ -26,11 +26,13 @@ from contactst.sweep import StoreError, parse_s_values, preset, run_sweep, with_
 from contactst.sweep.grid import SweepSpec
 
 TINY_S = (0.0, 0.5, 1.0, 2.0)
-TINY_ARGS = ["--preset", "quick", "--s", ",".join(map(str, TINY_S)), "--a-max", "0.06"]
+HOLDOUT_S = (0.7,)
+TINY_ARGS = ["--preset", "quick", "--s", ",".join(map(str, TINY_S)), "--a-max", "0.06",
+             "--holdout-s", "0.7"]
 
 
-def tiny_spec(s_values=TINY_S) -> SweepSpec:
-    return with_overrides(preset("quick"), s_values=s_values, a_max=0.06)
+def tiny_spec(s_values=TINY_S, holdout_s=HOLDOUT_S) -> SweepSpec:
+    return with_overrides(preset("quick"), s_values=s_values, a_max=0.06, holdout_s=holdout_s)
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +40,7 @@ def reference(tmp_path_factory) -> Path:
     """An uninterrupted tiny sweep, computed in this process."""
     path = tmp_path_factory.mktemp("ref") / "ref.h5"
     summary = run_sweep(tiny_spec(), path, jobs=1)
-    assert not summary.interrupted and len(summary.finished) == len(TINY_S)
+    assert not summary.interrupted and len(summary.finished) == len(TINY_S) + len(HOLDOUT_S)
     return path
 
 
@@ -94,6 +96,18 @@ def test_layout_read_with_plain_h5py(reference):
             assert grp["profiles_r"].shape == grp["profiles_z"].shape
             n += m
         assert rows_a.shape == (n, 3) == rows_d.shape
+        # held-out marches: apart from the triads, on the half-ring-shifted mesh
+        (held,) = f["holdout"].values()
+        assert float(held.attrs["s"]) == 0.7 and 0.7 not in params[:, 0]
+        q, r0 = spec["solver"]["mesh"]["q"], spec["solver"]["mesh"]["r_inner"]
+        r_held = json.loads(held.attrs["solver_options"])["mesh"]["r_inner"]
+        assert r_held == pytest.approx(r0 * np.sqrt(q), rel=1e-12)
+        a_table = f["marches/002_s=1/a_over_R"][()]
+        a_held = held["a_over_R"][()]
+        inner = a_held[(a_held > a_table[0]) & (a_held < a_table[-1])]
+        # each held-out contact size lies strictly between two of the table's
+        idx = np.searchsorted(a_table, inner)
+        assert np.all(inner > a_table[idx - 1] * 1.02) and np.all(inner < a_table[idx] / 1.02)
 
 
 # --- resume after interruption -------------------------------------------------------
@@ -106,7 +120,7 @@ def _sweep_cmd(path: Path) -> list[str]:
 def _n_stored(path: Path) -> int:
     try:
         with h5py.File(path, "r") as f:
-            return len(f["marches"])
+            return len(f["marches"]) + len(f["holdout"])
     except (OSError, KeyError):
         return 0
 
@@ -128,16 +142,17 @@ def test_killed_sweep_leaves_valid_file_and_resumes_to_same_content(tmp_path, re
     # Ctrl-C: a clean stop with what is finished, exit status 130.
     assert _run_until_stored(path, 1, signal.SIGINT) == 130
     n_after_int = _n_stored(path)
-    assert 1 <= n_after_int < len(TINY_S)
+    n_jobs = len(TINY_S) + len(HOLDOUT_S)
+    assert 1 <= n_after_int < n_jobs
     # kill -9 of the resumed run: no chance to clean up; the file stays valid.
     assert _run_until_stored(path, n_after_int + 1, signal.SIGKILL) == -signal.SIGKILL
     n_after_kill = _n_stored(path)
-    assert n_after_int < n_after_kill < len(TINY_S)
+    assert n_after_int < n_after_kill < n_jobs
     with h5py.File(path, "r") as f:  # valid, and its triads match its marches
         assert f["triads/depth"].shape[0] == sum(f["marches"][g]["phi"].shape[0] for g in f["marches"])
     done = subprocess.run(_sweep_cmd(path), capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    assert f"{len(TINY_S) - n_after_kill} computed now" in done.stdout
+    assert f"{n_jobs - n_after_kill} computed now" in done.stdout
     assert_same_content(reference, path)
     assert not list(tmp_path.glob(".*.tmp"))  # the killed writer's temporary is gone
 
@@ -146,7 +161,7 @@ def test_rerun_of_a_finished_sweep_computes_nothing(reference, tmp_path):
     path = tmp_path / "copy.h5"
     path.write_bytes(reference.read_bytes())
     summary = run_sweep(tiny_spec(), path, jobs=1)
-    assert summary.finished == [] and summary.skipped == len(TINY_S)
+    assert summary.finished == [] and summary.skipped == len(TINY_S) + len(HOLDOUT_S)
 
 
 # --- refusals ----------------------------------------------------------------------------
@@ -159,7 +174,7 @@ def test_changed_grid_is_refused_and_overwrite_replaces(reference, tmp_path):
     path = tmp_path / "copy.h5"
     path.write_bytes(reference.read_bytes())
     before = _digest(path)
-    other = tiny_spec((0.0, 3.0))
+    other = tiny_spec((0.0, 3.0), ())
     with pytest.raises(StoreError, match="different sweep.*s_values"):
         run_sweep(other, path, jobs=1)
     assert _digest(path) == before
@@ -245,7 +260,7 @@ def test_grid_is_printed_before_work(tmp_path, reference):
     result = CliRunner().invoke(app, ["sweep", "-o", str(path), *TINY_ARGS])
     assert result.exit_code == 0, result.output
     assert "s = sigma/(mu R): 0, 0.5, 1, 2" in result.output
-    assert "4 of 4 grid points" in result.output and "0 computed now" in result.output
+    assert "5 of 5 marches" in result.output and "0 computed now" in result.output
 
 
 def test_parse_s_values():
@@ -263,7 +278,7 @@ def test_dask_local_cluster_gives_the_local_results(reference, tmp_path):
                                   host="127.0.0.1", dashboard_address=None) as cluster:
         path = tmp_path / "dask.h5"
         summary = run_sweep(tiny_spec(), path, backend="dask", scheduler=cluster.scheduler_address)
-    assert len(summary.finished) == len(TINY_S)
+    assert len(summary.finished) == len(TINY_S) + len(HOLDOUT_S)
     hosts = {r["pid"] for r in summary.finished}
     assert os.getpid() not in hosts  # computed on the cluster's workers
     assert_same_content(reference, path)
