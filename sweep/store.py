@@ -96,7 +96,11 @@ def open_for_sweep(path: Path, spec: SweepSpec, overwrite: bool = False) -> set[
         # Read back through SweepSpec, so an option added to the solver since
         # the file was written counts as its default (which keeps the old
         # behaviour), not as a difference.
-        stored_spec = SweepSpec.from_json(json.dumps(stored_spec)).as_dict()
+        try:
+            stored_spec = SweepSpec.from_json(json.dumps(stored_spec)).as_dict()
+        except (KeyError, TypeError, ValueError) as err:
+            raise StoreError(f"{path}: its sweep_spec attribute cannot be read ({err}); "
+                             "refusing to touch it") from None
         if stored_spec != spec.as_dict():
             raise StoreError(f"{path} holds a different sweep: " + _spec_difference(
                 stored_spec, spec.as_dict()) + ". Choose another output file, or pass "
