@@ -46,3 +46,17 @@ def test_sphere_jkr_tends_to_paraboloid_jkr():
     np.testing.assert_allclose(jkr_sphere_depth(a), jkr_depth(a), rtol=1e-4)
     # leading correction: (1 + 0.4 a^2)^2 ~ 1 + 0.8 a^2
     assert jkr_sphere_work(0.05) / jkr_work(0.05) - 1 == pytest.approx(0.8 * 0.05 ** 2, rel=0.02)
+
+
+def test_eq12_vectorised_roots_satisfy_the_equation():
+    from scipy.optimize import brentq
+
+    w = np.geomspace(1e-7, 20, 40)[:, None]
+    s = np.concatenate([[0.0], np.geomspace(1e-3, 1e3, 13)])[None, :]
+    d = style_depth(w, s)
+    assert d.shape == (40, 14)
+    res = 16 / np.sqrt(3) * d ** 1.5 + 2 * np.pi * s * d - 2 * np.pi * w
+    np.testing.assert_allclose(res, 0, atol=1e-12 * 2 * np.pi * w.max())
+    # one point against an independent root finder
+    f = lambda x: 16 / np.sqrt(3) * x ** 1.5 + 2 * np.pi * 3.0 * x - 2 * np.pi * 0.5
+    assert style_depth(0.5, 3.0) == pytest.approx(brentq(f, 0, 1, xtol=1e-15), rel=1e-12)

@@ -7,7 +7,6 @@ Incompressible solid: K = 16 mu/3.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
 
 
 def jkr_contact_radius(w):
@@ -46,15 +45,27 @@ def liquid_contact_radius(w_over_sigma):
 
 def style_depth(w, s):
     """Style et al.'s approximation, eq (12), solved for dbar = d/R:
-    (16/sqrt 3) dbar^(3/2) + 2 pi s dbar - 2 pi w = 0 (one positive root)."""
-    w, s = float(w), float(s)
-    if w < 0 or s < 0:
+    (16/sqrt 3) dbar^(3/2) + 2 pi s dbar - 2 pi w = 0 (one positive root).
+
+    Scalars or arrays (broadcast).  In t = sqrt(dbar) the left side is a
+    convex, increasing cubic for t > 0, and both limits' roots (JKR: s = 0;
+    liquid: the t^3 term dropped) lie above the root, so Newton from the
+    smaller of them converges monotonically."""
+    w, s = np.broadcast_arrays(np.asarray(w, float), np.asarray(s, float))
+    if np.any(~(w >= 0)) or np.any(~(s >= 0)):
         raise ValueError("w and s must be >= 0")
-    if w == 0:
-        return 0.0
-    f = lambda d: 16 / np.sqrt(3) * d ** 1.5 + 2 * np.pi * s * d - 2 * np.pi * w
-    hi = max(w / s if s > 0 else 0.0, (2 * np.pi * w * np.sqrt(3) / 16) ** (2 / 3)) * 1.01 + 1e-300
-    return brentq(f, 0.0, hi, xtol=1e-15, rtol=1e-13)
+    A, B, C = 16 / np.sqrt(3), 2 * np.pi * s, 2 * np.pi * w
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.minimum(np.cbrt(C / A), np.where(B > 0, np.sqrt(C / np.where(B > 0, B, 1)), np.inf))
+    for _ in range(100):
+        f = (A * t + B) * t * t - C
+        df = (3 * A * t + 2 * B) * t
+        step = np.where(df > 0, f / np.where(df > 0, df, 1), 0.0)
+        t = t - step
+        if np.all(np.abs(step) <= 1e-15 * np.abs(t)):
+            break
+    d = t * t
+    return float(d) if d.ndim == 0 else d
 
 
 def style_contact_radius(d, s):
