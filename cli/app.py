@@ -1,0 +1,19 @@
+"""The typer application every command registers on."""
+
+from __future__ import annotations
+
+import typer
+
+app = typer.Typer(
+    help="Adhesive contact of a rigid sphere on a soft solid with surface tension "
+         "(Xu, Jagota & Hui, Soft Matter 2014). solve and sweep work in dimensionless "
+         "units (lengths over R, W over mu R, loads over mu R^2); query takes and "
+         "returns SI units.",
+    no_args_is_help=True,
+    add_completion=False,
+)
+
+
+@app.callback()
+def _main() -> None:
+    """contactst command line."""

@@ -1,0 +1,224 @@
+"""`contactst query`: d and a for given (W, sigma, mu or E, R), one or in bulk."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import typer
+
+from .app import app
+
+COLUMNS = ("d", "a", "d_over_R", "a_over_R", "W_over_muR", "W_over_sigma", "s", "regime",
+           "source", "error")
+HEADER_ALIASES = {
+    "W": ("w", "w_ad", "work_of_adhesion"),
+    "sigma": ("sigma", "surface_tension", "gamma"),
+    "mu": ("mu", "g", "shear_modulus"),
+    "E": ("e", "youngs_modulus", "young_modulus"),
+    "R": ("r", "radius"),
+}
+
+
+@app.command()
+def query(
+    W: float = typer.Option(None, "--work-of-adhesion", "-W", help="Work of adhesion W, N/m (J/m^2)."),
+    sigma: float = typer.Option(None, "--surface-tension", "--sigma",
+                                help="Surface tension of the solid sigma, N/m (0 allowed)."),
+    mu: float = typer.Option(None, "--shear-modulus", "--mu", help="Shear modulus mu, Pa."),
+    E: float = typer.Option(None, "--youngs-modulus", "-E",
+                            help="Young's modulus E, Pa (incompressible: mu = E/3)."),
+    R: float = typer.Option(None, "--radius", "-R", help="Sphere radius R, m."),
+    table: Path = typer.Option(None, "--table", help="Sweep file to query (default: the shipped table)."),
+    batch: str = typer.Option(None, "--batch",
+                              help="CSV file with a header naming W, sigma, mu or E, R (SI); "
+                                   "'-' reads stdin. One output row per input row."),
+    output: Path = typer.Option(None, "--output", "-o", help="Write the batch results here (default: stdout)."),
+    fmt: str = typer.Option("csv", "--format", help="Batch output: 'csv' or 'jsonl'."),
+    as_json: bool = typer.Option(False, "--json", help="One JSON object (single query)."),
+    extrapolate: bool = typer.Option(False, "--extrapolate",
+                                     help="Outside the table, answer with eqs (12)-(13) (exact in "
+                                          "the JKR and liquid limits) and say so, instead of failing."),
+) -> None:
+    """Depth d and contact radius a of a rigid sphere adhering to a soft solid.
+
+    Interpolates the FE table (triads a/R, d/R vs W/(mu R), W/sigma) at
+    s = sigma/(mu R) and W/(mu R).  Exit status: 0 answered; 1 outside the
+    table (the message names the limit and the nearest valid value) or, in
+    batch mode, some rows failed; 2 bad input."""
+    from contactst.query.answer import FIELDS, answer, check_value
+    from contactst.query.cache import load_interpolant
+    from contactst.query.table import shipped_table
+
+    table_path = table if table is not None else shipped_table()
+    try:
+        if batch is not None:
+            if any(v is not None for v in (W, sigma, mu, E, R)) or as_json:
+                raise ValueError("--batch takes its inputs from the file: drop the single-query "
+                                 "options (and --json; use --format jsonl)")
+            if fmt not in ("csv", "jsonl"):
+                raise ValueError(f"--format must be 'csv' or 'jsonl', got {fmt!r}")
+            rows, inputs, errors = _read_batch(batch)
+        else:
+            values = _single_inputs(W, sigma, mu, E, R, check_value)
+        interp = load_interpolant(table_path)
+    except ValueError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+
+    if batch is None:
+        res = answer(*(values[k] for k in FIELDS), interp, extrapolate=extrapolate)
+        row = _row(res, 0)
+        if as_json:
+            typer.echo(json.dumps(row))
+        else:
+            typer.echo(_human(row, values, E is not None, table_path))
+        if row["error"]:
+            if not as_json:
+                typer.echo(f"error: {row['error']}", err=True)
+            raise typer.Exit(1)
+        return
+
+    import numpy as np
+
+    # Rows that failed to parse get placeholder inputs (their answers are dropped).
+    ok_inputs = [inp if err is None else dict.fromkeys(FIELDS, 1.0) for inp, err in zip(inputs, errors)]
+    arr = {k: np.array([inp[k] for inp in ok_inputs], dtype=float) for k in FIELDS}
+    res = answer(arr["W"], arr["sigma"], arr["mu"], arr["R"], interp, extrapolate=extrapolate)
+    out = [{**rows[i], **_row(res, i)} if errors[i] is None
+           else {**rows[i], **dict.fromkeys(COLUMNS), "error": errors[i]} for i in range(len(rows))]
+    n_bad = sum(1 for r in out if r["error"])
+    stream = open(output, "w", newline="") if output else sys.stdout
+    try:
+        _write_batch(out, stream, fmt, list(rows[0].keys()) if rows else [])
+    finally:
+        if output:
+            stream.close()
+    if n_bad:
+        typer.echo(f"{n_bad} of {len(out)} rows failed (see the error column)", err=True)
+        raise typer.Exit(1)
+
+
+def _single_inputs(W, sigma, mu, E, R, check_value) -> dict:
+    missing = [name for name, v in (("--work-of-adhesion", W), ("--surface-tension", sigma),
+                                    ("--radius", R)) if v is None]
+    if mu is None and E is None:
+        missing.append("--shear-modulus or --youngs-modulus")
+    if missing:
+        raise ValueError("missing " + ", ".join(missing))
+    if mu is not None and E is not None:
+        raise ValueError("give --shear-modulus or --youngs-modulus, not both")
+    for field, v in (("W", W), ("sigma", sigma), ("mu", mu), ("E", E), ("R", R)):
+        if v is not None and (msg := check_value(field, v)):
+            raise ValueError(msg)
+    return {"W": W, "sigma": sigma, "mu": mu if mu is not None else E / 3.0, "R": R}
+
+
+def _read_batch(source: str):
+    """Rows as given (dicts of strings), parsed inputs, and per-row errors."""
+    import csv
+
+    from contactst.query.answer import check_value
+
+    try:
+        fh = sys.stdin if source == "-" else open(source, newline="")
+    except OSError as err:
+        raise ValueError(f"cannot read the batch file {source}: {err.strerror}") from None
+    with fh if source != "-" else _nullcontext(fh):
+        reader = csv.DictReader(fh)
+        header = reader.fieldnames or []
+        names = _map_header(header)
+        rows, inputs, errors = [], [], []
+        for raw in reader:
+            rows.append(dict(raw))
+            vals, err = {}, None
+            for field, col in names.items():
+                text = (raw.get(col) or "").strip()
+                try:
+                    vals[field] = float(text)
+                except ValueError:
+                    err = err or f"{field}: {text!r} is not a number"
+                    continue
+                err = err or check_value(field, vals[field])
+            if "E" in vals:
+                vals["mu"] = vals.pop("E") / 3.0
+            inputs.append(vals)
+            errors.append(err)
+    return rows, inputs, errors
+
+
+def _map_header(header: list[str]) -> dict:
+    lower = {h.strip().lower(): h for h in header}
+    found = {}
+    for field, aliases in HEADER_ALIASES.items():
+        for alias in (field.lower(),) + aliases:
+            if alias in lower:
+                found[field] = lower[alias]
+                break
+    missing = [f for f in ("W", "sigma", "R") if f not in found]
+    if "mu" not in found and "E" not in found:
+        missing.append("mu or E")
+    if missing:
+        raise ValueError(f"the batch header {header} lacks column(s) {', '.join(missing)} "
+                         "(names: W, sigma, mu or E, R; SI units)")
+    if "mu" in found and "E" in found:
+        raise ValueError("the batch header names both mu and E: keep one")
+    return found
+
+
+class _nullcontext:
+    def __init__(self, obj):
+        self.obj = obj
+
+    def __enter__(self):
+        return self.obj
+
+    def __exit__(self, *exc):
+        return False
+
+
+def _row(res: dict, i: int) -> dict:
+    def val(k):
+        v = res[k].flat[i] if hasattr(res[k], "flat") else res[k][i]
+        if isinstance(v, float) or hasattr(v, "dtype"):
+            v = float(v)
+            return None if not math.isfinite(v) else v
+        return v
+
+    return {k: val(k) for k in COLUMNS}
+
+
+def _write_batch(out: list[dict], stream, fmt: str, input_cols: list[str]) -> None:
+    if fmt == "jsonl":
+        for r in out:
+            stream.write(json.dumps(r) + "\n")
+        return
+    import csv
+
+    cols = input_cols + [c for c in COLUMNS if c not in input_cols]
+    w = csv.DictWriter(stream, fieldnames=cols, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in out:
+        w.writerow({k: ("" if r.get(k) is None else (f"{r[k]:.8g}" if isinstance(r[k], float) else r[k]))
+                    for k in cols})
+
+
+def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
+    mu = values["mu"]
+    ws = "inf (sigma = 0)" if row["W_over_sigma"] is None else f"{row['W_over_sigma']:.4g}"
+    lines = [
+        f"inputs: W = {values['W']:.4g} N/m, sigma = {values['sigma']:.4g} N/m, "
+        f"mu = {mu:.4g} Pa{f' (E = {3 * mu:.4g} Pa)' if from_E else ''}, R = {values['R']:.4g} m",
+        f"dimensionless: s = sigma/(mu R) = {row['s']:.4g}, W/(mu R) = {row['W_over_muR']:.4g}, "
+        f"W/sigma = {ws}",
+    ]
+    if row["error"] is None:
+        lines += [
+            f"depth           d = {row['d']:.4g} m   (d/R = {row['d_over_R']:.4g})",
+            f"contact radius  a = {row['a']:.4g} m   (a/R = {row['a_over_R']:.4g})",
+            f"regime: {row['regime']}",
+            f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",
+        ]
+    return "\n".join(lines)

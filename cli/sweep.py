@@ -1,0 +1,95 @@
+"""`contactst sweep`: marches over a grid of s, stored in one HDF5 file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .app import app
+
+
+@app.command()
+def sweep(
+    output: Path = typer.Option(Path("sweep.h5"), "--output", "-o",
+                                help="The sweep file (HDF5). An existing file of the same sweep "
+                                     "is resumed: only missing grid points are computed."),
+    preset: str = typer.Option("published", "--preset",
+                               help="Grid and mesh: 'quick' (4 s values, coarse mesh, a/R <= 0.5, "
+                                    "~1 min on 2 cores) or 'published' (the shipped table's grid, "
+                                    "converged mesh)."),
+    s_values: list[str] = typer.Option(None, "--s",
+                                       help="s = sigma/(mu R) values instead of the preset's: "
+                                            "numbers, comma lists '0,0.1,1', log ranges "
+                                            "'log:0.01:100:9'; repeatable."),
+    holdout: list[str] = typer.Option(None, "--holdout-s",
+                                      help="s values of held-out marches (stored under /holdout, "
+                                           "on a mesh shifted by half a ring) to test the query "
+                                           "with; same forms as --s."),
+    a_max: float = typer.Option(None, "--a-max",
+                                help="Largest contact radius a/R of every march, <= 1 "
+                                     "(1 = contact line at the equator)."),
+    q: float = typer.Option(None, "--mesh-ratio", help="Ring ratio q of the graded mesh "
+                                                       "(about ln(a_max/a_seed)/ln q contact sizes)."),
+    jobs: int = typer.Option(-1, "--jobs", "-j", help="Worker processes (-1: all cores)."),
+    backend: str = typer.Option("loky", "--backend",
+                                help="'loky' (worker processes here) or 'dask' (an existing "
+                                     "Dask cluster; needs --scheduler and contactst[dask])."),
+    scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address, tcp://host:8786."),
+    overwrite: bool = typer.Option(False, "--overwrite",
+                                   help="Replace an existing sweep file of a different sweep."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no per-march lines."),
+) -> None:
+    """Run one march per s over a grid and store the triads in an HDF5 file.
+
+    Exit status: 0 when every grid point reached a_max, 1 when some stopped
+    early or failed (the file records why), 2 for bad input, 130 when
+    interrupted (the file keeps every finished point; run again to resume)."""
+    from contactst.sweep import StoreError, parse_s_values, read_status, run_sweep
+    from contactst.sweep import grid as sweep_grid
+    from contactst.sweep.progress import SweepProgress, describe
+
+    try:
+        spec = sweep_grid.preset(preset)
+        spec = sweep_grid.with_overrides(
+            spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q,
+            holdout_s=parse_s_values(holdout) if holdout else None)
+        if jobs == 0 or jobs < -1:
+            raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
+        if backend not in ("loky", "dask"):
+            raise ValueError(f"--backend must be 'loky' or 'dask', got {backend!r}")
+        if backend == "dask" and not scheduler:
+            raise ValueError("--backend dask needs --scheduler ADDRESS (e.g. tcp://host:8786)")
+    except ValueError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    typer.echo(describe(spec, preset, output, jobs, backend, scheduler))
+    progress = SweepProgress(enabled=not quiet, log=not quiet)
+    try:
+        with progress:
+            summary = run_sweep(spec, output, jobs=jobs, backend=backend, scheduler=scheduler,
+                                overwrite=overwrite, on_start=progress.start,
+                                on_record=progress.record)
+    except StoreError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    except RuntimeError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    status = read_status(output)
+    n_done = len(status)
+    if summary.interrupted:
+        typer.echo(f"interrupted after {summary.wall_time:.0f} s: {n_done} of {summary.total} "
+                   f"marches are stored in {output}; run the same command again to resume.", err=True)
+        raise typer.Exit(130)
+    typer.echo(f"{n_done} of {summary.total} marches in {output} "
+               f"({len(summary.finished)} computed now in {summary.wall_time:.0f} s wall, "
+               f"{summary.skipped} already there).")
+    bad = [r for r in status if r["status"] != "complete"]
+    if bad:
+        typer.echo(f"{len(bad)} march(es) did not reach a/R = {spec.a_max:g}:", err=True)
+        for r in bad:
+            held = " (held out)" if r["role"] == "holdout" else ""
+            typer.echo(f"  s = {r['s']:g}{held}: {r['status']}, {r['n_sizes']} contact sizes; "
+                       f"{r['failure'].splitlines()[0] if r['failure'] else ''}", err=True)
+        raise typer.Exit(1)

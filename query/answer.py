@@ -1,0 +1,76 @@
+"""From SI inputs (W, sigma, mu, R) to d and a in metres, with the regime
+and, where the table has no answer, a message naming the limit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, INSIDE, S_TOO_LARGE, Interpolant,
+                          regime, surface_share)
+
+FIELDS = ("W", "sigma", "mu", "R")
+FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
+               "mu": "shear modulus mu", "E": "Young's modulus E", "R": "sphere radius R"}
+ENGULFED = 2.0  # liquid limit: no equilibrium with W/sigma >= 2 (the sphere is engulfed)
+
+
+def check_value(field: str, value: float) -> str | None:
+    """None if `value` is a valid `field`, else the reason it is not."""
+    name = FIELD_NAMES[field]
+    if not np.isfinite(value):
+        return f"{name} must be a finite number, got {value}"
+    if field == "sigma":
+        return None if value >= 0 else f"{name} must be >= 0 N/m, got {value}"
+    unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m"}[field]
+    return None if value > 0 else f"{name} must be > 0 {unit}, got {value}"
+
+
+def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> dict:
+    """Vectorised over the inputs (SI: N/m, N/m, Pa, m).
+
+    Returns arrays d, a [m], d_over_R, a_over_R, W_over_muR, W_over_sigma
+    (inf where sigma = 0), s, regime, source ('table' or 'eqs 12-13') and
+    error (None or the message) per entry.  Inputs must already be valid
+    numbers (check_value)."""
+    W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
+    X = W / (mu * R)
+    s = sigma / (mu * R)
+    with np.errstate(divide="ignore"):
+        Y = np.where(sigma > 0, W / np.where(sigma > 0, sigma, 1.0), np.inf)
+    d, a, code, nearest = interp.evaluate(X, s, extrapolate=extrapolate)
+    errors = np.full(X.shape, None, dtype=object)
+    source = np.where(code == INSIDE, "table", "eqs 12-13 (extrapolated)").astype(object)
+    for i in np.flatnonzero(code != INSIDE) if not extrapolate else []:
+        errors.flat[i] = _limit_message(int(code.flat[i]), float(nearest.flat[i]), float(X.flat[i]),
+                                        float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp)
+    engulfed = (Y >= ENGULFED) & (sigma > 0)
+    bad = (engulfed | ~np.isfinite(a)) & (errors == None)  # noqa: E711 - elementwise
+    for i in np.flatnonzero(bad):
+        errors.flat[i] = (f"no equilibrium: W/sigma = {Y.flat[i]:.4g} >= 2, where a liquid would "
+                          "engulf the sphere" if engulfed.flat[i] else
+                          "no equilibrium contact found by eqs 12-13 here")
+    failed = errors != None  # noqa: E711
+    d = np.where(failed, np.nan, d)
+    a = np.where(failed, np.nan, a)
+    share = surface_share(X, s, d)
+    reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)
+    return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "W_over_muR": X,
+            "W_over_sigma": Y, "s": s, "surface_share": share, "regime": reg,
+            "source": np.where(failed, None, source), "error": errors}
+
+
+def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: float,
+                   interp: Interpolant) -> str:
+    g = interp.grid
+    if code == S_TOO_LARGE:
+        return (f"s = sigma/(mu R) = {s:.4g} is beyond the table's largest s = {nearest:g}; "
+                f"the largest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
+                "(--extrapolate: eqs 12-13)")
+    j = int(np.argmin(np.abs(np.log(g.march_s + 0.01) - np.log(s + 0.01))))
+    if code == BEYOND_LARGEST:
+        what = (f"contact beyond the largest computed at this s (about a/R = "
+                f"{g.march_a_hi[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
+    else:
+        what = "contact smaller than the smallest computed (a/R = 0.01)"
+    return (f"W/(mu R) = {X:.4g}: {what}; the nearest valid W is {nearest * mu * R:.4g} N/m "
+            f"(W/(mu R) = {nearest:.4g}) (--extrapolate: eqs 12-13)")

@@ -1,0 +1,54 @@
+"""The query's interpolation grid, built once per table and kept on disk.
+
+Key: a content hash of the table file and the interpolant's version, so a
+changed table or a changed method never reads a stale grid.  Location:
+$CONTACTST_CACHE_DIR, else $XDG_CACHE_HOME/contactst, else
+~/.cache/contactst.  A cache that cannot be written is skipped (the grid is
+then built at every call, about a second)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .interpolant import GRID_U, GRID_V, S0, Grid, Interpolant, build_grid
+from .table import fingerprint, read_marches
+
+CACHE_VERSION = f"1-{GRID_U}x{GRID_V}-S0={S0:g}"
+
+
+def cache_dir() -> Path:
+    if os.environ.get("CONTACTST_CACHE_DIR"):
+        return Path(os.environ["CONTACTST_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "contactst"
+
+
+def load_interpolant(table: Path, use_cache: bool = True) -> Interpolant:
+    table = Path(table)
+    if not table.is_file():
+        raise ValueError(f"table {table} does not exist")
+    key = f"{fingerprint(table)}-{CACHE_VERSION}"
+    path = cache_dir() / f"grid-{key}.npz"
+    if use_cache and path.is_file():
+        try:
+            with np.load(path) as z:
+                return Interpolant(Grid(**{k: z[k] for k in Grid.__dataclass_fields__}))
+        except (OSError, KeyError, ValueError):
+            pass  # unreadable cache: rebuild it
+    grid = build_grid(read_marches(table))
+    if use_cache:
+        _save(path, grid)
+    return Interpolant(grid)
+
+
+def _save(path: Path, grid: Grid) -> None:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
+        np.savez(tmp, **grid.arrays())
+        os.replace(tmp, path)
+    except OSError:
+        pass

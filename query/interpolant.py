@@ -1,0 +1,183 @@
+"""d and a for any (W/(mu R), s) from a table's triads: the inversion.
+
+What is interpolated.  Style et al.'s eq (12) for d and eq (13) for a are
+exact in both limits (JKR at s = 0, the liquid at s -> inf) and within a few
+per cent of the FE in between.  The table's rows are therefore turned into
+*corrections* to them,
+
+    c_d = ln(d_FE / d_12(W/muR, s)),    c_a = ln(a_FE / a_13(d_FE, s)),
+
+which are small (|c| < 0.1) and smooth, and only those are interpolated:
+the closed forms carry the strong variation (d from 1e-4 R to R) exactly.
+
+Coordinates.  u = ln(W/(mu R)), v = ln(s + S0).  Along a march W spans
+seven decades, so u is logarithmic.  s spans 0 to 100; surface tension
+matters once s is comparable to the contact size a/R, and the table's
+smallest contact is a/R = 0.01, so s below S0 = 0.01 is resolved no better
+than s = 0 is: v = ln(s + S0) is finite at sigma = 0 (the s = 0 march is
+the line v = ln S0) and spaces the table's s values evenly (steps of
+0.7-1.1 in v, against 0.17 in u between contact sizes).
+
+Method.  The rows are scattered in (u, v) (each march is a curve of its own
+contact sizes), so the corrections are interpolated with a thin-plate
+spline (scipy's RBFInterpolator): in two dimensions the Green's function of
+the biharmonic operator, i.e. Sandwell's biharmonic spline that the paper
+used.  It is exact at the rows.  For speed the spline is evaluated once on a
+fine regular (u, v) grid, cached on disk, and queries read a bicubic spline
+of that grid (bilinear): 1e5 queries take milliseconds.
+
+Domain.  Each march covers u from its smallest to its largest contact; a
+query's u limits are interpolated linearly in v between the two marches
+around its s.  Outside them, or past the largest s, there is no table
+answer; `evaluate` says which limit was crossed and the nearest valid
+W/(mu R) or s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from contactst.theory import style_contact_radius, style_depth
+
+S0 = 0.01
+GRID_U, GRID_V = 480, 240  # the cached evaluation grid
+
+# Limit codes of evaluate(): where a query left the table.
+INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE = 0, 1, 2, 3
+
+
+def v_of_s(s):
+    return np.log(np.asarray(s, float) + S0)
+
+
+def closed_form(W_over_muR, s):
+    """Eqs (12) and (13): (d/R, a/R), the base the corrections multiply."""
+    d = style_depth(W_over_muR, s)
+    return d, style_contact_radius(d, s)
+
+
+@dataclass
+class Grid:
+    """What the cache holds: the corrections on a regular (u, v) grid and the
+    table's per-march limits."""
+
+    u: np.ndarray
+    v: np.ndarray
+    c_d: np.ndarray          # (len(u), len(v))
+    c_a: np.ndarray
+    march_s: np.ndarray      # the table's s values, ascending
+    march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
+    march_u_hi: np.ndarray   # ... and largest
+    march_a_hi: np.ndarray   # a/R of each march's largest contact
+
+    def arrays(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def corrections(W_over_muR, s, d_over_R, a_over_R):
+    """The table rows as corrections to eqs (12)-(13) (see the module docstring)."""
+    d12 = style_depth(W_over_muR, s)
+    return np.log(d_over_R / d12), np.log(a_over_R / style_contact_radius(d_over_R, s))
+
+
+def build_grid(marches) -> Grid:
+    """Thin-plate spline of the corrections, evaluated on the cache grid."""
+    from scipy.interpolate import RBFInterpolator
+
+    u, v = np.log(marches.W_over_muR), v_of_s(marches.s)
+    c_d, c_a = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.a_over_R)
+    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a]),
+                          kernel="thin_plate_spline", degree=1)
+    gu = np.linspace(u.min(), u.max(), GRID_U)
+    gv = np.linspace(v.min(), v.max(), GRID_V) if np.ptp(v) > 0 else np.array([v[0], v[0] + 1e-9])
+    UU, VV = np.meshgrid(gu, gv, indexing="ij")
+    vals = rbf(np.column_stack([UU.ravel(), VV.ravel()]))
+    s_list = np.unique(marches.s)
+    lo = np.array([u[marches.s == s].min() for s in s_list])
+    hi = np.array([u[marches.s == s].max() for s in s_list])
+    a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
+    return Grid(u=gu, v=gv, c_d=vals[:, 0].reshape(UU.shape), c_a=vals[:, 1].reshape(UU.shape),
+                march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi)
+
+
+class Interpolant:
+    """Vectorised d/R and a/R of (W/(mu R), s) from a Grid.
+
+    The grid is read bilinearly: its spacing (0.03 in u, 0.04 in v) is fine
+    enough for the small, smooth corrections that the bilinear error (h^2/8
+    times their curvature) stays below 1e-5, and it keeps scipy out of a
+    query's import time (0.35 s of a 0.8 s shell call)."""
+
+    def __init__(self, grid: Grid):
+        self.grid = grid
+
+    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        g = self.grid
+        fu = (np.clip(u, g.u[0], g.u[-1]) - g.u[0]) / (g.u[1] - g.u[0])
+        fv = (np.clip(v, g.v[0], g.v[-1]) - g.v[0]) / (g.v[1] - g.v[0])
+        i = np.minimum(fu.astype(int), g.u.size - 2)
+        j = np.minimum(fv.astype(int), g.v.size - 2)
+        tu, tv = fu - i, fv - j
+        return ((1 - tu) * (1 - tv) * values[i, j] + tu * (1 - tv) * values[i + 1, j]
+                + (1 - tu) * tv * values[i, j + 1] + tu * tv * values[i + 1, j + 1])
+
+    @property
+    def s_max(self) -> float:
+        return float(self.grid.march_s[-1])
+
+    def limits(self, s):
+        """ln W/(mu R) range covered at each s (linear in v between marches)."""
+        g = self.grid
+        vq, vm = v_of_s(s), v_of_s(g.march_s)
+        return np.interp(vq, vm, g.march_u_lo), np.interp(vq, vm, g.march_u_hi)
+
+    def evaluate(self, W_over_muR, s, extrapolate: bool = False):
+        """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0.
+
+        code: INSIDE, or the limit crossed (BELOW_SMALLEST, BEYOND_LARGEST
+        contact; S_TOO_LARGE).  nearest: the nearest valid W/(mu R) (or s
+        for S_TOO_LARGE).  Outside the table, d and a are NaN unless
+        `extrapolate`, which gives eqs (12)-(13) there (exact in both limits)."""
+        X, s = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float))
+        u = np.log(X)
+        lo, hi = self.limits(s)
+        tol = 1e-9  # table rows themselves are inside
+        code = np.full(X.shape, INSIDE)
+        code[u < lo - tol] = BELOW_SMALLEST
+        code[u > hi + tol] = BEYOND_LARGEST
+        code[s > self.s_max * (1 + 1e-12)] = S_TOO_LARGE
+        nearest = np.where(code == BELOW_SMALLEST, np.exp(lo),
+                           np.where(code == BEYOND_LARGEST, np.exp(hi),
+                                    np.where(code == S_TOO_LARGE, self.s_max, np.nan)))
+        d12, _ = closed_form(X, s)
+        inside = code == INSIDE
+        v = v_of_s(s)
+        c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
+        c_a = np.where(inside, self._bilinear(self.grid.c_a, u, v), 0.0)
+        d = d12 * np.exp(c_d)
+        a = style_contact_radius(d, s) * np.exp(c_a)
+        if not extrapolate:
+            d = np.where(inside, d, np.nan)
+            a = np.where(inside, a, np.nan)
+        return d, a, code, nearest
+
+
+def surface_share(W_over_muR, s, d_over_R):
+    """Share of the adhesion energy that surface tension takes, from eq (12)'s
+    split 2 pi W/(mu R) = elastic term + 2 pi s d/R: f = s (d/R) / (W/(mu R))
+    = sigma d / (W R).  0 in JKR, 1 in the liquid limit."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.clip(np.asarray(s) * np.asarray(d_over_R) / np.asarray(W_over_muR), 0.0, 1.0)
+
+
+REGIME_BOUNDS = (0.1, 0.9)
+
+
+def regime(share):
+    """Elasticity-dominated where surface tension takes < 10% of the adhesion
+    energy, surface-tension-dominated where it takes > 90%, else transition."""
+    share = np.asarray(share)
+    return np.where(share < REGIME_BOUNDS[0], "elasticity-dominated",
+                    np.where(share > REGIME_BOUNDS[1], "surface-tension-dominated", "transition"))

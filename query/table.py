@@ -1,0 +1,71 @@
+"""A sweep file's triads as plain arrays, and where the shipped table lives."""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+SHIPPED_TABLE = "contactst-table.h5"
+
+
+@dataclass(frozen=True)
+class Marches:
+    """Rows of one or more marches: every array has one entry per contact size."""
+
+    s: np.ndarray           # s = sigma/(mu R) of the march the row belongs to
+    W_over_muR: np.ndarray
+    d_over_R: np.ndarray
+    a_over_R: np.ndarray
+    phi_deg: np.ndarray
+
+    def __len__(self) -> int:
+        return self.s.size
+
+    def select(self, mask: np.ndarray) -> "Marches":
+        return Marches(*(getattr(self, k)[mask] for k in self.__dataclass_fields__))
+
+
+def shipped_table() -> Path:
+    """The table installed with contactst (data/ in the source tree)."""
+    return Path(str(resources.files("contactst.data").joinpath(SHIPPED_TABLE)))
+
+
+def fingerprint(path: Path) -> str:
+    """Content hash of a table file: the key of the query's cache."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()[:20]
+
+
+def read_marches(path: Path, group: str = "marches") -> Marches:
+    """The rows of every march in `group` ('marches': the table; 'holdout':
+    the held-out marches) with a finite W, in grid order."""
+    import h5py
+
+    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg")}
+    try:
+        f = h5py.File(path, "r")
+    except OSError as err:
+        raise ValueError(f"{path} is not a readable HDF5 file ({err})") from None
+    with f:
+        if f.attrs.get("format") != "contactst-sweep":
+            raise ValueError(f"{path} is not a contactst sweep file")
+        for _, g in sorted(f.get(group, {}).items()):
+            if "G" not in g:
+                continue  # a failed march: no rows
+            W = g["W_over_muR"][()]
+            ok = np.isfinite(W) & (W > 0)
+            cols["s"].append(np.full(int(ok.sum()), float(g.attrs["s"])))
+            cols["W_over_muR"].append(W[ok])
+            cols["d_over_R"].append(g["d_over_R"][()][ok])
+            cols["a_over_R"].append(g["a_over_R"][()][ok])
+            cols["phi_deg"].append(np.degrees(g["phi"][()][ok]))
+    if not cols["s"]:
+        raise ValueError(f"{path} has no finished marches in /{group}")
+    return Marches(**{k: np.concatenate(v) for k, v in cols.items()})
