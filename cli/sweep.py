@@ -93,3 +93,29 @@ def sweep(
             typer.echo(f"  s = {r['s']:g}{held}: {r['status']}, {r['n_sizes']} contact sizes; "
                        f"{r['failure'].splitlines()[0] if r['failure'] else ''}", err=True)
         raise typer.Exit(1)
+
+
+@app.command()
+def export(
+    table: Path = typer.Argument(..., help="A sweep file (HDF5)."),
+    output: Path = typer.Option(None, "--output", "-o", help="CSV file (default: stdout)."),
+) -> None:
+    """Write a sweep file's triads as CSV: one row per contact size (s, phi_deg,
+    a/R, d/R, W/(mu R), W/sigma, Gamma, ...; all dimensionless)."""
+    import sys
+
+    from contactst.sweep.export import export_csv
+
+    try:
+        if output is None:
+            n = export_csv(table, sys.stdout)
+        else:
+            tmp = output.with_name(f".{output.name}.tmp")
+            with open(tmp, "w", newline="") as fh:
+                n = export_csv(table, fh)
+            tmp.replace(output)
+    except (OSError, ValueError) as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    if output is not None:
+        typer.echo(f"{n} rows written to {output}")

@@ -157,7 +157,8 @@ class Interpolant:
         c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
         c_a = np.where(inside, self._bilinear(self.grid.c_a, u, v), 0.0)
         d = d12 * np.exp(c_d)
-        a = style_contact_radius(d, s) * np.exp(c_a)
+        with np.errstate(invalid="ignore"):  # eq (13) has no root past engulfment: NaN
+            a = style_contact_radius(d, s) * np.exp(c_a)
         if not extrapolate:
             d = np.where(inside, d, np.nan)
             a = np.where(inside, a, np.nan)

@@ -282,3 +282,20 @@ def test_dask_local_cluster_gives_the_local_results(reference, tmp_path):
     hosts = {r["pid"] for r in summary.finished}
     assert os.getpid() not in hosts  # computed on the cluster's workers
     assert_same_content(reference, path)
+
+
+def test_csv_export_holds_the_triads(reference, tmp_path):
+    out = tmp_path / "t.csv"
+    result = CliRunner().invoke(app, ["export", str(reference), "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    rows = np.genfromtxt(out, delimiter=",", names=True)
+    with h5py.File(reference, "r") as f:
+        d = f["triads/depth"][()]
+        s = f["triads/parameters"][:, 0]
+    assert rows.size == d.shape[0]
+    np.testing.assert_allclose(rows["d_over_R"], d[:, 0], rtol=1e-9)
+    np.testing.assert_allclose(rows["W_over_muR"], d[:, 1], rtol=1e-9)
+    np.testing.assert_array_equal(rows["s"], s)
+    assert np.all(np.isinf(rows["W_over_sigma"][s == 0]))
+    bad = CliRunner().invoke(app, ["export", str(tmp_path / "nothing.h5")])
+    assert bad.exit_code == 2 and "not a readable HDF5 file" in bad.output

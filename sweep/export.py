@@ -1,0 +1,43 @@
+"""A sweep file's triads as CSV, for readers without HDF5."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+COLUMNS = ("s", "phi_deg", "a_over_R", "d_over_R", "W_over_muR", "W_over_sigma",
+           "Gamma", "Gamma_work", "G_noise", "d_noise")
+
+
+def export_csv(table: Path, out) -> int:
+    """Write one row per contact size of every stored march (table marches
+    only, not the held-out ones) to the open text stream `out`; return the
+    number of rows.  W_over_sigma is 'inf' at s = 0.  Plain CSV, header row
+    first and no comment lines (numpy's and spreadsheets' readers differ on
+    those); provenance stays in the HDF5 file's attributes."""
+    try:
+        f = h5py.File(table, "r")
+    except OSError:
+        raise ValueError(f"{table} is not a readable HDF5 file") from None
+    w = csv.writer(out, lineterminator="\n")
+    n = 0
+    with f:
+        if f.attrs.get("format") != "contactst-sweep":
+            raise ValueError(f"{table} is not a contactst sweep file")
+        w.writerow(COLUMNS)
+        for _, g in sorted(f["marches"].items()):
+            if "G" not in g:
+                continue
+            cols = {"phi_deg": np.degrees(g["phi"][()])}
+            for k in COLUMNS[2:]:
+                cols[k] = g[k][()]
+            s = float(g.attrs["s"])
+            for i in range(cols["phi_deg"].size):
+                if not np.isfinite(cols["W_over_muR"][i]):
+                    continue
+                w.writerow([f"{s:g}"] + [f"{cols[k][i]:.10g}" for k in COLUMNS[1:]])
+                n += 1
+    return n

@@ -1,0 +1,201 @@
+"""The query against the shipped table: accuracy on held-out FE solves, the
+closed-form limits, the round trip, and every kind of bad input and limit.
+
+Oracles: FE marches the interpolant never saw (the table's /holdout group:
+s between the grid's, contact sizes between the table's), JKR at s = 0 and
+the liquid limit at the largest s (theory), and the table's own rows for the
+round trip (which checks the inversion, not the physics)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from contactst.cli.main import app
+from contactst.query.answer import answer
+from contactst.query.cache import load_interpolant
+from contactst.query.interpolant import INSIDE, Interpolant, build_grid
+from contactst.query.table import read_marches, shipped_table
+from contactst.theory import jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def table():
+    path = shipped_table()
+    assert path.is_file(), f"the shipped table {path} is missing (make table)"
+    return path
+
+
+@pytest.fixture(scope="module")
+def interp(table, tmp_path_factory) -> Interpolant:
+    return Interpolant(build_grid(read_marches(table)))
+
+
+@pytest.fixture(autouse=True)
+def private_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "cache"))
+
+
+def test_round_trip_returns_the_table_rows(table, interp):
+    m = read_marches(table)
+    d, a, code, _ = interp.evaluate(m.W_over_muR, m.s)
+    assert np.all(code == INSIDE)
+    assert np.max(np.abs(d / m.d_over_R - 1)) < 1e-3
+    assert np.max(np.abs(a / m.a_over_R - 1)) < 1e-3
+
+
+def test_held_out_fe_solves_within_one_percent(table, interp):
+    held = read_marches(table, "holdout")
+    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
+    inside = code == INSIDE
+    # the held-out marches lie between the table's in s and contact size;
+    # the few rows past a neighbouring march's largest contact are outside
+    assert inside.sum() >= 20 and len(np.unique(held.s[inside])) >= 5
+    err_d = np.abs(d[inside] / held.d_over_R[inside] - 1)
+    err_a = np.abs(a[inside] / held.a_over_R[inside] - 1)
+    assert err_d.max() < 0.01, (err_d.max(), held.s[inside][err_d.argmax()])
+    assert err_a.max() < 0.01, (err_a.max(), held.s[inside][err_a.argmax()])
+
+
+def test_s0_small_contacts_agree_with_jkr(interp):
+    # between the table's rows (W/(mu R) spaced by q^3 there); a/R <= 0.2,
+    # where the FE is within 1% of JKR in W (README, verification)
+    W = np.geomspace(1e-5, 1.2e-3, 23)
+    d, a, code, _ = interp.evaluate(W, np.zeros_like(W))
+    assert np.all(code == INSIDE)
+    np.testing.assert_allclose(a, jkr_contact_radius(W), rtol=0.005)
+    np.testing.assert_allclose(d, jkr_depth_from_w(W), rtol=0.02)
+
+
+def test_largest_s_approaches_the_liquid_limit(interp):
+    s = interp.s_max
+    assert s >= 50
+    Y = np.linspace(0.1, 0.9, 17)  # W/sigma, the contact below the equator
+    d, a, code, _ = interp.evaluate(Y * s, np.full_like(Y, s))
+    assert np.all(code == INSIDE)
+    np.testing.assert_allclose(d, Y, rtol=0.04)
+    np.testing.assert_allclose(a, liquid_contact_radius(Y), rtol=0.04)
+
+
+def test_sigma_zero_works_and_E_is_3_mu(table):
+    kw = dict(W=1e-3, sigma=0.0, R=1e-5)
+    interp = load_interpolant(table)
+    r_mu = answer(kw["W"], 0.0, 1e5, kw["R"], interp)
+    assert r_mu["error"][()] is None and np.isinf(r_mu["W_over_sigma"])
+    out = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", "0", "-E", "3e5", "-R", "1e-5", "--json"])
+    assert out.exit_code == 0, out.output
+    row = json.loads(out.output)
+    assert set(row) >= {"d", "a", "d_over_R", "a_over_R", "W_over_muR", "W_over_sigma", "s", "regime"}
+    assert row["W_over_sigma"] is None and row["s"] == 0 and row["regime"] == "elasticity-dominated"
+    assert row["d"] == pytest.approx(float(r_mu["d"]), rel=1e-12)
+    assert row["d"] == pytest.approx(row["d_over_R"] * 1e-5, rel=1e-12)
+
+
+def test_human_output_has_units():
+    out = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-E", "85e3", "-R", "10e-6"])
+    assert out.exit_code == 0, out.output
+    assert " m " in out.output and "d/R =" in out.output and "regime:" in out.output
+    assert "N/m" in out.output and "Pa" in out.output
+
+
+FIELD_OPTS = {"W": "-W", "sigma": "--sigma", "mu": "--mu", "R": "-R"}
+GOOD = {"W": "0.05", "sigma": "0.04", "mu": "3e4", "R": "1e-5"}
+
+
+@pytest.mark.parametrize("field", list(FIELD_OPTS))
+@pytest.mark.parametrize("value", ["nan", "-1", "0", "abc", "inf"])
+def test_bad_input_names_the_field(field, value):
+    if field == "sigma" and value == "0":
+        pytest.skip("sigma = 0 is valid")
+    args = ["query"]
+    for f, opt in FIELD_OPTS.items():
+        args += [opt, value if f == field else GOOD[f]]
+    out = runner.invoke(app, args)
+    assert out.exit_code == 2, out.output
+    names = {"W": "work of adhesion", "sigma": "surface tension", "mu": "shear modulus", "R": "radius"}
+    assert names[field] in out.output.lower() or FIELD_OPTS[field] in out.output
+
+
+def test_missing_or_conflicting_moduli():
+    out = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-R", "1e-5"])
+    assert out.exit_code == 2 and "--shear-modulus or --youngs-modulus" in out.output
+    out = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-R", "1e-5", "--mu", "1e3", "-E", "3e3"])
+    assert out.exit_code == 2 and "not both" in out.output
+
+
+def test_limits_are_named_with_the_nearest_valid_value(interp):
+    s_max = interp.s_max
+    # s beyond the table: sigma/(mu R) = 2 s_max
+    out = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", str(2 * s_max * 1e3 * 1e-5),
+                              "--mu", "1e3", "-R", "1e-5"])
+    assert out.exit_code == 1 and "largest s" in out.output and "largest valid sigma" in out.output
+    # a contact beyond the largest computed (W/(mu R) = 100 at s = 1)
+    out = runner.invoke(app, ["query", "-W", "1.0", "--sigma", "0.01", "--mu", "1e3", "-R", "1e-5"])
+    assert out.exit_code == 1 and "beyond the largest computed" in out.output
+    assert "nearest valid W" in out.output
+    # a contact smaller than the smallest computed
+    out = runner.invoke(app, ["query", "-W", "1e-12", "--sigma", "0.0", "--mu", "1e3", "-R", "1e-5"])
+    assert out.exit_code == 1 and "smaller than the smallest computed" in out.output
+    # --extrapolate answers from eqs 12-13 and says so
+    out = runner.invoke(app, ["query", "-W", "1e-12", "--sigma", "0.0", "--mu", "1e3", "-R", "1e-5",
+                              "--json", "--extrapolate"])
+    row = json.loads(out.output)
+    assert out.exit_code == 0 and "extrapolated" in row["source"] and row["d"] > 0
+    # W/sigma >= 2: a liquid engulfs the sphere, no equilibrium, even extrapolated
+    out = runner.invoke(app, ["query", "-W", "0.1", "--sigma", "0.04", "--mu", "10", "-R", "1e-5",
+                              "--extrapolate"])
+    assert out.exit_code == 1 and "no equilibrium" in out.output
+
+
+def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
+    csv_in = ("R,E,W,sigma\n"
+              "1e-5,3e3,0.05,0.04\n"
+              "2e-5,85e3,0.05,0.04\n"
+              "3e-5,abc,0.05,0.04\n"
+              "1e-5,3e3,0.05,-0.04\n"
+              "1e-5,3e3,0.05,0\n")
+    out = runner.invoke(app, ["query", "--batch", "-"], input=csv_in)
+    assert out.exit_code == 1 and "rows failed" in out.stderr
+    lines = out.stdout.strip().splitlines()
+    header = lines[0].split(",")
+    assert header[:4] == ["R", "E", "W", "sigma"] and "d" in header and "error" in header
+    body = [dict(zip(header, line.split(",", len(header) - 1))) for line in lines[1:6]]
+    assert [b["R"] for b in body] == ["1e-5", "2e-5", "3e-5", "1e-5", "1e-5"]
+    assert body[0]["error"] == "" and float(body[0]["d"]) > 0
+    assert "E" in body[2]["error"] and "not a number" in body[2]["error"]
+    assert "surface tension" in body[3]["error"]
+    single = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-E", "85e3", "-R", "2e-5", "--json"])
+    assert float(body[1]["d"]) == pytest.approx(json.loads(single.output)["d"], rel=1e-7)
+    # JSON lines to a file
+    src = tmp_path / "in.csv"
+    src.write_text(csv_in)
+    dst = tmp_path / "out.jsonl"
+    out = runner.invoke(app, ["query", "--batch", str(src), "--format", "jsonl", "-o", str(dst)])
+    rows = [json.loads(x) for x in dst.read_text().splitlines()]
+    assert len(rows) == 5 and rows[1]["error"] is None and rows[2]["error"]
+
+
+def test_batch_header_must_name_the_inputs():
+    out = runner.invoke(app, ["query", "--batch", "-"], input="R,W\n1e-5,0.05\n")
+    assert out.exit_code == 2 and "sigma" in out.output and "mu or E" in out.output
+
+
+def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypatch):
+    from contactst.query import cache
+
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "c"))
+    first = load_interpolant(table)
+    files = list((tmp_path / "c").glob("grid-*.npz"))
+    assert len(files) == 1
+    second = load_interpolant(table)
+    np.testing.assert_array_equal(first.grid.c_d, second.grid.c_d)
+    files[0].write_bytes(b"garbage")
+    third = load_interpolant(table)
+    np.testing.assert_array_equal(first.grid.c_a, third.grid.c_a)
+    assert cache.CACHE_VERSION in files[0].name
