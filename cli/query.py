@@ -222,3 +222,21 @@ def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
             f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",
         ]
     return "\n".join(lines)
+
+
+@app.command()
+def figures(
+    table: Path = typer.Option(None, "--table", help="Sweep file (default: the shipped table)."),
+    out_dir: Path = typer.Option(Path("docs/figures"), "--out", help="Directory for the PNGs."),
+) -> None:
+    """The paper's figures (3a, 3b, 4a, 4b-d, 6) and a regime map as PNGs, with
+    the closed-form theories overlaid (needs pip install 'contactst[plot]')."""
+    from contactst.query.table import shipped_table
+
+    try:
+        from contactst.figures.paper import make_all
+    except ImportError as err:
+        typer.echo(f"error: {err}; install the plot extra: pip install 'contactst[plot]'", err=True)
+        raise typer.Exit(2)
+    for path in make_all(table or shipped_table(), out_dir):
+        typer.echo(f"wrote {path}")
