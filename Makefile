@@ -1,11 +1,22 @@
-# contactst make targets.  `make test` runs the fast suite, `make slow` the
-# verification marches (tens of minutes), `make bench` the march benchmark.
+# contactst make targets.
+#   make test      fast tests            make slow     verification marches (tens of minutes)
+#   make table     the shipped table     make figures  the paper's figures from it
+#   make bench     march benchmark       make bench-sweep / bench-query
 PYTHON ?= python
+CONTACTST ?= contactst
+JOBS ?= -1
 
-.PHONY: install test slow bench
+TABLE := data/contactst-table.h5
+TABLE_CSV := data/contactst-table.csv
+TABLE_WORK := data/.contactst-table.work.h5
+# What the table's numbers depend on: the solver, the sweep and the theory.
+TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
+FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png)
+
+.PHONY: install test slow bench bench-sweep bench-query table figures
 
 install:
-	$(PYTHON) -m pip install -e '.[test]'
+	$(PYTHON) -m pip install -e '.[test,plot]'
 
 test:
 	$(PYTHON) -m pytest
@@ -15,3 +26,29 @@ slow:
 
 bench:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
+
+bench-sweep:
+	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json
+
+bench-query:
+	$(PYTHON) benchmarks/query.py --out benchmarks/query-result.json
+
+table: $(TABLE) $(TABLE_CSV)
+
+# The sweep works in a side file (a killed make resumes it) that replaces the
+# table only when the sweep has run to the end; exit status 1 (some march
+# stopped before a/R = 1, recorded in the file) still makes a table.
+$(TABLE): $(TABLE_SOURCES)
+	@t0=$$(date +%s); \
+	OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset published -o $(TABLE_WORK) --jobs $(JOBS); \
+	rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
+	mv $(TABLE_WORK) $@ && echo "make table: $$(( $$(date +%s) - t0 )) s wall"
+
+$(TABLE_CSV): $(TABLE)
+	$(CONTACTST) export $< -o $@
+
+figures: $(FIGURES)
+
+$(FIGURES) &: $(TABLE) figures/paper.py
+	@t0=$$(date +%s); $(CONTACTST) figures --table $(TABLE) --out docs/figures && \
+	echo "make figures: $$(( $$(date +%s) - t0 )) s wall"
