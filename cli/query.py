@@ -60,7 +60,7 @@ def query(
                                  "options (and --json; use --format jsonl)")
             if fmt not in ("csv", "jsonl"):
                 raise ValueError(f"--format must be 'csv' or 'jsonl', got {fmt!r}")
-            rows, inputs, errors = _read_batch(batch)
+            header, rows, inputs, errors = _read_batch(batch)
         else:
             values = _single_inputs(W, sigma, mu, E, R, check_value)
         interp = load_interpolant(table_path)
@@ -70,7 +70,7 @@ def query(
 
     if batch is None:
         res = answer(*(values[k] for k in FIELDS), interp, extrapolate=extrapolate)
-        row = _row(res, 0)
+        row = {k: v[0] for k, v in _columns(res).items()}
         if as_json:
             typer.echo(json.dumps(row))
         else:
@@ -84,20 +84,24 @@ def query(
     import numpy as np
 
     # Rows that failed to parse get placeholder inputs (their answers are dropped).
-    ok_inputs = [inp if err is None else dict.fromkeys(FIELDS, 1.0) for inp, err in zip(inputs, errors)]
-    arr = {k: np.array([inp[k] for inp in ok_inputs], dtype=float) for k in FIELDS}
-    res = answer(arr["W"], arr["sigma"], arr["mu"], arr["R"], interp, extrapolate=extrapolate)
-    out = [{**rows[i], **_row(res, i)} if errors[i] is None
-           else {**rows[i], **dict.fromkeys(COLUMNS), "error": errors[i]} for i in range(len(rows))]
-    n_bad = sum(1 for r in out if r["error"])
+    bad = np.array([e is not None for e in errors], dtype=bool)
+    arr = {k: np.where(bad, 1.0, inputs[k]) for k in FIELDS}
+    res = _columns(answer(arr["W"], arr["sigma"], arr["mu"], arr["R"], interp,
+                          extrapolate=extrapolate))
+    for i, err in enumerate(errors):
+        if err is not None:
+            for k in COLUMNS:
+                res[k][i] = None
+            res["error"][i] = err
+    n_bad = sum(1 for e in res["error"] if e)
     stream = open(output, "w", newline="") if output else sys.stdout
     try:
-        _write_batch(out, stream, fmt, list(rows[0].keys()) if rows else [])
+        _write_batch(header, rows, res, stream, fmt)
     finally:
         if output:
             stream.close()
     if n_bad:
-        typer.echo(f"{n_bad} of {len(out)} rows failed (see the error column)", err=True)
+        typer.echo(f"{n_bad} of {len(rows)} rows failed (see the error column)", err=True)
         raise typer.Exit(1)
 
 
@@ -117,36 +121,44 @@ def _single_inputs(W, sigma, mu, E, R, check_value) -> dict:
 
 
 def _read_batch(source: str):
-    """Rows as given (dicts of strings), parsed inputs, and per-row errors."""
+    """The header, rows as given (lists of strings), the inputs as arrays by
+    field (mu from E where E is given), and per-row errors (None if valid)."""
     import csv
 
-    from contactst.query.answer import check_value
+    import numpy as np
+
+    from contactst.query.answer import check_column, check_value
 
     try:
         fh = sys.stdin if source == "-" else open(source, newline="")
     except OSError as err:
         raise ValueError(f"cannot read the batch file {source}: {err.strerror}") from None
     with fh if source != "-" else _nullcontext(fh):
-        reader = csv.DictReader(fh)
-        header = reader.fieldnames or []
+        reader = csv.reader(fh)
+        header = next(reader, [])
         names = _map_header(header)
-        rows, inputs, errors = [], [], []
-        for raw in reader:
-            rows.append(dict(raw))
-            vals, err = {}, None
-            for field, col in names.items():
-                text = (raw.get(col) or "").strip()
+        rows = [raw for raw in reader if raw]
+    errors: list[str | None] = [None] * len(rows)
+    values = {}
+    for field, col in names.items():
+        j = header.index(col)
+        texts = [raw[j].strip() if j < len(raw) else "" for raw in rows]
+        try:
+            vals = np.asarray(texts, dtype=float)
+        except ValueError:  # some cell is not a number: find which, row by row
+            vals = np.empty(len(texts))
+            for i, text in enumerate(texts):
                 try:
-                    vals[field] = float(text)
+                    vals[i] = float(text)
                 except ValueError:
-                    err = err or f"{field}: {text!r} is not a number"
-                    continue
-                err = err or check_value(field, vals[field])
-            if "E" in vals:
-                vals["mu"] = vals.pop("E") / 3.0
-            inputs.append(vals)
-            errors.append(err)
-    return rows, inputs, errors
+                    vals[i] = np.nan
+                    errors[i] = errors[i] or f"{field}: {text!r} is not a number"
+        for i in np.flatnonzero(check_column(field, vals)):
+            errors[i] = errors[i] or check_value(field, float(vals[i]))
+        values[field] = vals
+    if "E" in values:
+        values["mu"] = values.pop("E") / 3.0
+    return header, rows, values, errors
 
 
 def _map_header(header: list[str]) -> dict:
@@ -179,30 +191,36 @@ class _nullcontext:
         return False
 
 
-def _row(res: dict, i: int) -> dict:
-    def val(k):
-        v = res[k].flat[i] if hasattr(res[k], "flat") else res[k][i]
-        if isinstance(v, float) or hasattr(v, "dtype"):
-            v = float(v)
-            return None if not math.isfinite(v) else v
-        return v
+def _columns(res: dict) -> dict:
+    """The answer's arrays as lists, NaN and inf as None (JSON null, empty CSV)."""
+    import numpy as np
 
-    return {k: val(k) for k in COLUMNS}
+    out = {}
+    for k in COLUMNS:
+        v = res[k]
+        lst = np.atleast_1d(v).tolist()
+        if np.asarray(v).dtype.kind == "f":
+            lst = [x if math.isfinite(x) else None for x in lst]
+        out[k] = lst
+    return out
 
 
-def _write_batch(out: list[dict], stream, fmt: str, input_cols: list[str]) -> None:
+def _write_batch(header: list[str], rows: list[list[str]], res: dict, stream, fmt: str) -> None:
+    cols = [c for c in COLUMNS]
     if fmt == "jsonl":
-        for r in out:
-            stream.write(json.dumps(r) + "\n")
+        for i, raw in enumerate(rows):
+            rec = dict(zip(header, raw))
+            rec.update({k: res[k][i] for k in cols})
+            stream.write(json.dumps(rec) + "\n")
         return
     import csv
 
-    cols = input_cols + [c for c in COLUMNS if c not in input_cols]
-    w = csv.DictWriter(stream, fieldnames=cols, extrasaction="ignore", lineterminator="\n")
-    w.writeheader()
-    for r in out:
-        w.writerow({k: ("" if r.get(k) is None else (f"{r[k]:.8g}" if isinstance(r[k], float) else r[k]))
-                    for k in cols})
+    w = csv.writer(stream, lineterminator="\n")
+    w.writerow(header + [c for c in cols if c not in header])
+    fmt_cols = [res[k] for k in cols if k not in header]
+    for i, raw in enumerate(rows):
+        w.writerow(raw + ["" if c[i] is None else (f"{c[i]:.8g}" if isinstance(c[i], float) else c[i])
+                          for c in fmt_cols])
 
 
 def _human(row: dict, values: dict, from_E: bool, table_path) -> str:

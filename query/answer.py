@@ -3,6 +3,8 @@ and, where the table has no answer, a message naming the limit."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, INSIDE, S_TOO_LARGE, Interpolant,
@@ -17,12 +19,19 @@ ENGULFED = 2.0  # liquid limit: no equilibrium with W/sigma >= 2 (the sphere is 
 def check_value(field: str, value: float) -> str | None:
     """None if `value` is a valid `field`, else the reason it is not."""
     name = FIELD_NAMES[field]
-    if not np.isfinite(value):
+    if not math.isfinite(value):
         return f"{name} must be a finite number, got {value}"
     if field == "sigma":
         return None if value >= 0 else f"{name} must be >= 0 N/m, got {value}"
     unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m"}[field]
     return None if value > 0 else f"{name} must be > 0 {unit}, got {value}"
+
+
+def check_column(field: str, values: np.ndarray) -> np.ndarray:
+    """Vectorised check_value: a boolean mask of the invalid entries."""
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(values) & ((values >= 0) if field == "sigma" else (values > 0))
+    return ~ok
 
 
 def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> dict:

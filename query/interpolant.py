@@ -151,7 +151,7 @@ class Interpolant:
         nearest = np.where(code == BELOW_SMALLEST, np.exp(lo),
                            np.where(code == BEYOND_LARGEST, np.exp(hi),
                                     np.where(code == S_TOO_LARGE, self.s_max, np.nan)))
-        d12, _ = closed_form(X, s)
+        d12 = style_depth(X, s)
         inside = code == INSIDE
         v = v_of_s(s)
         c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
