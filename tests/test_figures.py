@@ -1,0 +1,36 @@
+"""The figures render from the shipped table, and the claims they carry hold
+on the query surface behind them (theory as the oracle)."""
+
+import numpy as np
+import pytest
+
+from contactst.query.cache import load_interpolant
+from contactst.query.table import shipped_table
+from contactst.theory import jkr_depth_from_w
+
+
+@pytest.fixture(autouse=True)
+def private_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "cache"))
+
+
+def test_all_figures_render(tmp_path):
+    pytest.importorskip("matplotlib")
+    from contactst.figures.paper import FIGURES, make_all
+
+    written = make_all(shipped_table(), tmp_path)
+    assert [p.stem for p in written] == list(FIGURES)
+    for p in written:
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+
+
+def test_fig4a_claim_depth_rises_from_jkr_to_the_liquid_limit():
+    """Paper, Fig 4a: at W/sigma = 1, d/R follows JKR as s -> 0 and rises
+    to the liquid limit d/R = W/sigma = 1 as s grows."""
+    interp = load_interpolant(shipped_table())
+    s = np.geomspace(2e-3, 50, 60)
+    d, _, code, _ = interp.evaluate(s, s)  # W/(mu R) = s at W/sigma = 1
+    assert np.all(code == 0)
+    assert np.all(np.diff(d) > 0)
+    assert d[0] == pytest.approx(jkr_depth_from_w(s[0]), rel=0.05)
+    assert d[-1] == pytest.approx(1.0, rel=0.05)
