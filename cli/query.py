@@ -38,6 +38,9 @@ def query(
     output: Path = typer.Option(None, "--output", "-o", help="Write the batch results here (default: stdout)."),
     fmt: str = typer.Option("csv", "--format", help="Batch output: 'csv' or 'jsonl'."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object (single query)."),
+    theory: bool = typer.Option(False, "--theory",
+                                help="Also print JKR, the liquid limit and eqs (12)-(13) for the "
+                                     "same inputs, with their error against the FE answer."),
     extrapolate: bool = typer.Option(False, "--extrapolate",
                                      help="Outside the table, answer with eqs (12)-(13) (exact in "
                                           "the JKR and liquid limits) and say so, instead of failing."),
@@ -71,6 +74,11 @@ def query(
     if batch is None:
         res = answer(*(values[k] for k in FIELDS), interp, extrapolate=extrapolate)
         row = {k: v[0] for k, v in _columns(res).items()}
+        if theory and row["W_over_muR"] is not None:
+            from contactst.query.theories import closed_forms
+
+            row["theory"] = {name: {"d_over_R": d, "a_over_R": a}
+                             for name, (d, a) in closed_forms(row["W_over_muR"], row["s"]).items()}
         if as_json:
             typer.echo(json.dumps(row))
         else:
@@ -239,6 +247,19 @@ def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
             f"regime: {row['regime']}",
             f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",
         ]
+    if "theory" in row:
+        lines.append("closed forms (dimensionless; in brackets: their error against the answer above):")
+        for name, th in row["theory"].items():
+            parts = []
+            for key, label in (("d_over_R", "d/R"), ("a_over_R", "a/R")):
+                v, ref = th[key], row[key]
+                if v is None:
+                    parts.append(f"{label} = n/a")
+                elif ref:
+                    parts.append(f"{label} = {v:.4g} ({100 * (v / ref - 1):+.1f}%)")
+                else:
+                    parts.append(f"{label} = {v:.4g}")
+            lines.append(f"  {name:10s} " + ", ".join(parts))
     return "\n".join(lines)
 
 

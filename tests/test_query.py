@@ -199,3 +199,18 @@ def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypat
     third = load_interpolant(table)
     np.testing.assert_array_equal(first.grid.c_a, third.grid.c_a)
     assert cache.CACHE_VERSION in files[0].name
+
+
+def test_theory_flag_sets_the_closed_forms_beside_the_answer():
+    out = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+                              "--json", "--theory"])
+    assert out.exit_code == 0, out.output
+    row = json.loads(out.output)
+    th = row["theory"]
+    assert th["liquid"] == {"d_over_R": None, "a_over_R": None}  # sigma = 0
+    # s = 0: eqs 12-13 are JKR exactly, and the FE answer is close to both
+    assert th["eqs 12-13"]["d_over_R"] == pytest.approx(th["JKR"]["d_over_R"], rel=1e-9)
+    assert th["JKR"]["a_over_R"] == pytest.approx(row["a_over_R"], rel=0.01)
+    human = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+                                "--theory"])
+    assert "JKR" in human.output and "%" in human.output
