@@ -102,7 +102,11 @@ def query(
                 res[k][i] = None
             res["error"][i] = err
     n_bad = sum(1 for e in res["error"] if e)
-    stream = open(output, "w", newline="") if output else sys.stdout
+    try:
+        stream = open(output, "w", newline="") if output else sys.stdout
+    except OSError as err:
+        typer.echo(f"error: cannot write {output}: {err.strerror}", err=True)
+        raise typer.Exit(2)
     try:
         _write_batch(header, rows, res, stream, fmt)
     finally:
@@ -146,7 +150,9 @@ def _read_batch(source: str):
         header = next(reader, [])
         names = _map_header(header)
         rows = [raw for raw in reader if raw]
-    errors: list[str | None] = [None] * len(rows)
+    errors: list[str | None] = [
+        None if len(raw) == len(header) else
+        f"the row has {len(raw)} cells, the header {len(header)}" for raw in rows]
     values = {}
     for field, col in names.items():
         j = header.index(col)
@@ -214,21 +220,26 @@ def _columns(res: dict) -> dict:
 
 
 def _write_batch(header: list[str], rows: list[list[str]], res: dict, stream, fmt: str) -> None:
-    cols = [c for c in COLUMNS]
+    """The input columns as given, then every result column.  An input column
+    named like a result (a previous answers file fed back in, say) is
+    renamed input_<name>, so the results always carry their own names."""
+    names = [f"input_{h}" if h in COLUMNS else h for h in header]
+    width = len(header)
     if fmt == "jsonl":
         for i, raw in enumerate(rows):
-            rec = dict(zip(header, raw))
-            rec.update({k: res[k][i] for k in cols})
+            rec = dict(zip(names, raw[:width]))
+            rec.update({k: res[k][i] for k in COLUMNS})
             stream.write(json.dumps(rec) + "\n")
         return
     import csv
 
     w = csv.writer(stream, lineterminator="\n")
-    w.writerow(header + [c for c in cols if c not in header])
-    fmt_cols = [res[k] for k in cols if k not in header]
+    w.writerow(names + list(COLUMNS))
+    out_cols = [res[k] for k in COLUMNS]
     for i, raw in enumerate(rows):
-        w.writerow(raw + ["" if c[i] is None else (f"{c[i]:.8g}" if isinstance(c[i], float) else c[i])
-                          for c in fmt_cols])
+        cells = (raw + [""] * width)[:width]
+        w.writerow(cells + ["" if c[i] is None else (f"{c[i]:.8g}" if isinstance(c[i], float) else c[i])
+                            for c in out_cols])
 
 
 def _human(row: dict, values: dict, from_E: bool, table_path) -> str:

@@ -37,7 +37,8 @@ def sweep(
                                      "Dask cluster; needs --scheduler and contactst[dask])."),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address, tcp://host:8786."),
     overwrite: bool = typer.Option(False, "--overwrite",
-                                   help="Replace an existing sweep file of a different sweep."),
+                                   help="Replace an existing sweep file of a different sweep "
+                                        "(a file of the same sweep is resumed, never wiped)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no per-march lines."),
 ) -> None:
     """Run one march per s over a grid and store the triads in an HDF5 file.
@@ -70,10 +71,7 @@ def sweep(
             summary = run_sweep(spec, output, jobs=jobs, backend=backend, scheduler=scheduler,
                                 overwrite=overwrite, on_start=progress.start,
                                 on_record=progress.record)
-    except StoreError as err:
-        typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(2)
-    except RuntimeError as err:
+    except (StoreError, RuntimeError, ValueError) as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
     status = read_status(output)
@@ -82,6 +80,11 @@ def sweep(
         typer.echo(f"interrupted after {summary.wall_time:.0f} s: {n_done} of {summary.total} "
                    f"marches are stored in {output}; run the same command again to resume.", err=True)
         raise typer.Exit(130)
+    if summary.worker_error:
+        typer.echo(f"a worker process died ({summary.worker_error}); the sweep stopped with "
+                   f"{n_done} of {summary.total} marches stored in {output}. Out of memory? "
+                   "Try fewer --jobs; run the same command again to go on.", err=True)
+        raise typer.Exit(1)
     typer.echo(f"{n_done} of {summary.total} marches in {output} "
                f"({len(summary.finished)} computed now in {summary.wall_time:.0f} s wall, "
                f"{summary.skipped} already there).")

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from .interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, INSIDE, S_TOO_LARGE, Interpolant,
+from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Interpolant,
                           regime, surface_share)
 
 FIELDS = ("W", "sigma", "mu", "R")
@@ -42,17 +42,26 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     error (None or the message) per entry.  Inputs must already be valid
     numbers (check_value)."""
     W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
-    X = W / (mu * R)
-    s = sigma / (mu * R)
+    with np.errstate(all="ignore"):
+        X = W / (mu * R)
+        s = sigma / (mu * R)
+    # Valid inputs can still over- or underflow here (mu R = 0 in floating
+    # point): such rows are answered with an error, not passed on as NaN.
+    unusable = ~(np.isfinite(X) & (X > 0) & np.isfinite(s) & (s >= 0))
+    X = np.where(unusable, 1.0, X)
+    s = np.where(unusable, 0.0, s)
     with np.errstate(divide="ignore"):
         Y = np.where(sigma > 0, W / np.where(sigma > 0, sigma, 1.0), np.inf)
     d, a, code, nearest = interp.evaluate(X, s, extrapolate=extrapolate)
     errors = np.full(X.shape, None, dtype=object)
+    for i in np.flatnonzero(unusable):
+        errors.flat[i] = ("W/(mu R) or sigma/(mu R) is not a finite positive number in floating "
+                          "point (check the units)")
     source = np.where(code == INSIDE, "table", "eqs 12-13 (extrapolated)").astype(object)
-    for i in np.flatnonzero(code != INSIDE) if not extrapolate else []:
+    for i in np.flatnonzero((code != INSIDE) & ~unusable) if not extrapolate else []:
         errors.flat[i] = _limit_message(int(code.flat[i]), float(nearest.flat[i]), float(X.flat[i]),
                                         float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp)
-    engulfed = (Y >= ENGULFED) & (sigma > 0)
+    engulfed = (Y >= ENGULFED) & (sigma > 0) & ~unusable
     bad = (engulfed | ~np.isfinite(a)) & (errors == None)  # noqa: E711 - elementwise
     for i in np.flatnonzero(bad):
         errors.flat[i] = (f"no equilibrium: W/sigma = {Y.flat[i]:.4g} >= 2, where a liquid would "
@@ -75,11 +84,16 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
         return (f"s = sigma/(mu R) = {s:.4g} is beyond the table's largest s = {nearest:g}; "
                 f"the largest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
                 "(--extrapolate: eqs 12-13)")
+    if code == S_TOO_SMALL:
+        return (f"s = sigma/(mu R) = {s:.4g} is below the table's smallest s = {nearest:g}; "
+                f"the smallest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
+                "(--extrapolate: eqs 12-13)")
     j = int(np.argmin(np.abs(np.log(g.march_s + 0.01) - np.log(s + 0.01))))
     if code == BEYOND_LARGEST:
         what = (f"contact beyond the largest computed at this s (about a/R = "
                 f"{g.march_a_hi[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
     else:
-        what = "contact smaller than the smallest computed (a/R = 0.01)"
+        what = (f"contact smaller than the smallest computed (about a/R = "
+                f"{g.march_a_lo[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
     return (f"W/(mu R) = {X:.4g}: {what}; the nearest valid W is {nearest * mu * R:.4g} N/m "
             f"(W/(mu R) = {nearest:.4g}) (--extrapolate: eqs 12-13)")

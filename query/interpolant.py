@@ -45,7 +45,7 @@ S0 = 0.01
 GRID_U, GRID_V = 480, 240  # the cached evaluation grid
 
 # Limit codes of evaluate(): where a query left the table.
-INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE = 0, 1, 2, 3
+INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL = 0, 1, 2, 3, 4
 
 
 def v_of_s(s):
@@ -71,6 +71,7 @@ class Grid:
     march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
     march_u_hi: np.ndarray   # ... and largest
     march_a_hi: np.ndarray   # a/R of each march's largest contact
+    march_a_lo: np.ndarray   # ... and smallest
 
     def arrays(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -86,20 +87,23 @@ def build_grid(marches) -> Grid:
     """Thin-plate spline of the corrections, evaluated on the cache grid."""
     from scipy.interpolate import RBFInterpolator
 
+    if np.unique(marches.s).size < 2:
+        raise ValueError("a table needs marches at two s values at least to interpolate in s")
     u, v = np.log(marches.W_over_muR), v_of_s(marches.s)
     c_d, c_a = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.a_over_R)
     rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a]),
                           kernel="thin_plate_spline", degree=1)
     gu = np.linspace(u.min(), u.max(), GRID_U)
-    gv = np.linspace(v.min(), v.max(), GRID_V) if np.ptp(v) > 0 else np.array([v[0], v[0] + 1e-9])
+    gv = np.linspace(v.min(), v.max(), GRID_V)
     UU, VV = np.meshgrid(gu, gv, indexing="ij")
     vals = rbf(np.column_stack([UU.ravel(), VV.ravel()]))
     s_list = np.unique(marches.s)
     lo = np.array([u[marches.s == s].min() for s in s_list])
     hi = np.array([u[marches.s == s].max() for s in s_list])
     a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
+    a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
     return Grid(u=gu, v=gv, c_d=vals[:, 0].reshape(UU.shape), c_a=vals[:, 1].reshape(UU.shape),
-                march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi)
+                march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
 
 
 class Interpolant:
@@ -127,6 +131,10 @@ class Interpolant:
     def s_max(self) -> float:
         return float(self.grid.march_s[-1])
 
+    @property
+    def s_min(self) -> float:
+        return float(self.grid.march_s[0])
+
     def limits(self, s):
         """ln W/(mu R) range covered at each s (linear in v between marches)."""
         g = self.grid
@@ -137,8 +145,8 @@ class Interpolant:
         """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0.
 
         code: INSIDE, or the limit crossed (BELOW_SMALLEST, BEYOND_LARGEST
-        contact; S_TOO_LARGE).  nearest: the nearest valid W/(mu R) (or s
-        for S_TOO_LARGE).  Outside the table, d and a are NaN unless
+        contact; S_TOO_LARGE, S_TOO_SMALL: a table without s = 0).  nearest:
+        the nearest valid W/(mu R) (or s for the s limits).  Outside the table, d and a are NaN unless
         `extrapolate`, which gives eqs (12)-(13) there (exact in both limits)."""
         X, s = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float))
         u = np.log(X)
@@ -148,9 +156,10 @@ class Interpolant:
         code[u < lo - tol] = BELOW_SMALLEST
         code[u > hi + tol] = BEYOND_LARGEST
         code[s > self.s_max * (1 + 1e-12)] = S_TOO_LARGE
-        nearest = np.where(code == BELOW_SMALLEST, np.exp(lo),
-                           np.where(code == BEYOND_LARGEST, np.exp(hi),
-                                    np.where(code == S_TOO_LARGE, self.s_max, np.nan)))
+        code[s < self.s_min * (1 - 1e-12)] = S_TOO_SMALL
+        nearest = np.select([code == BELOW_SMALLEST, code == BEYOND_LARGEST, code == S_TOO_LARGE,
+                             code == S_TOO_SMALL], [np.exp(lo), np.exp(hi), self.s_max, self.s_min],
+                            np.nan)
         d12 = style_depth(X, s)
         inside = code == INSIDE
         v = v_of_s(s)

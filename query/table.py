@@ -56,16 +56,18 @@ def read_marches(path: Path, group: str = "marches") -> Marches:
     with f:
         if f.attrs.get("format") != "contactst-sweep":
             raise ValueError(f"{path} is not a contactst sweep file")
-        for _, g in sorted(f.get(group, {}).items()):
+        for _, g in sorted(f.get(group, {}).items(), key=lambda kv: int(kv[0].split("_", 1)[0])):
             if "G" not in g:
                 continue  # a failed march: no rows
-            W = g["W_over_muR"][()]
-            ok = np.isfinite(W) & (W > 0)
+            W, d, a = g["W_over_muR"][()], g["d_over_R"][()], g["a_over_R"][()]
+            # a row is usable only with all three finite and positive: one NaN
+            # would spoil the whole spline
+            ok = np.isfinite(W) & (W > 0) & np.isfinite(d) & (d > 0) & np.isfinite(a) & (a > 0)
             cols["s"].append(np.full(int(ok.sum()), float(g.attrs["s"])))
             cols["W_over_muR"].append(W[ok])
-            cols["d_over_R"].append(g["d_over_R"][()][ok])
-            cols["a_over_R"].append(g["a_over_R"][()][ok])
+            cols["d_over_R"].append(d[ok])
+            cols["a_over_R"].append(a[ok])
             cols["phi_deg"].append(np.degrees(g["phi"][()][ok]))
-    if not cols["s"]:
+    if not cols["s"] or not sum(c.size for c in cols["s"]):
         raise ValueError(f"{path} has no finished marches in /{group}")
     return Marches(**{k: np.concatenate(v) for k, v in cols.items()})

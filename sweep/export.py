@@ -8,6 +8,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from .grid import label_index
+
 COLUMNS = ("s", "phi_deg", "a_over_R", "d_over_R", "W_over_muR", "W_over_sigma",
            "Gamma", "Gamma_work", "G_noise", "d_noise")
 
@@ -28,7 +30,7 @@ def export_csv(table: Path, out) -> int:
         if f.attrs.get("format") != "contactst-sweep":
             raise ValueError(f"{table} is not a contactst sweep file")
         w.writerow(COLUMNS)
-        for _, g in sorted(f["marches"].items()):
+        for _, g in sorted(f["marches"].items(), key=lambda kv: label_index(kv[0])):
             if "G" not in g:
                 continue
             cols = {"phi_deg": np.degrees(g["phi"][()])}
@@ -38,6 +40,6 @@ def export_csv(table: Path, out) -> int:
             for i in range(cols["phi_deg"].size):
                 if not np.isfinite(cols["W_over_muR"][i]):
                     continue
-                w.writerow([f"{s:g}"] + [f"{cols[k][i]:.10g}" for k in COLUMNS[1:]])
+                w.writerow([repr(s)] + [repr(float(cols[k][i])) for k in COLUMNS[1:]])
                 n += 1
     return n

@@ -59,6 +59,9 @@ class SweepSpec:
         if not math.isfinite(self.a_max) or not 0 < self.a_max <= 1:
             raise ValueError(f"a_max = a/R must be in (0, 1] (1: contact line at the equator), "
                              f"got {self.a_max}")
+        q = self.solver.mesh.q
+        if not (math.isfinite(q) and 1 < q <= 2):
+            raise ValueError(f"the mesh ratio q must be in (1, 2], got {q}")
         if self.a_max <= self.solver.a_seed:
             raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
                              f"a_seed = {self.solver.a_seed}")
@@ -109,6 +112,11 @@ class SweepSpec:
 def point_label(index: int, point: dict) -> str:
     """Name of a point's group in the store: sorts in grid order, readable."""
     return f"{index:03d}_" + "_".join(f"{k}={v:g}" for k, v in point.items())
+
+
+def label_index(name: str) -> int:
+    """The grid index a group name starts with (groups sort by it, not by name)."""
+    return int(name.split("_", 1)[0])
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ class SweepSummary:
     skipped: int = 0                       # already in the file
     finished: list[dict] = field(default_factory=list)   # records written now
     interrupted: bool = False
+    worker_error: str | None = None      # a worker died: the sweep stopped early
     wall_time: float = 0.0
 
     @property
@@ -73,6 +74,13 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
     import joblib
 
     path = Path(path)
+    with store.SweepLock(path):
+        return _run_locked(spec, path, jobs, backend, scheduler, overwrite, on_start, on_record)
+
+
+def _run_locked(spec, path, jobs, backend, scheduler, overwrite, on_start, on_record):
+    import joblib
+
     done = store.open_for_sweep(path, spec, overwrite=overwrite)
     todo = pending_jobs(spec, done)
     total = len(spec.jobs())
@@ -104,6 +112,14 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
                     on_record(record)
     except KeyboardInterrupt:
         summary.interrupted = True
+    except store.StoreError:
+        raise
+    except Exception as err:  # noqa: BLE001 - a worker process died (out of memory, a crash)
+        # run_point turns every error inside a march into a record, so what
+        # arrives here is the death of a worker or of the cluster connection.
+        # Which march it was running is not known; the finished ones are
+        # stored, and a rerun computes the rest.
+        summary.worker_error = f"{type(err).__name__}: {err}".splitlines()[0][:500]
     finally:
         if client is not None:
             client.close()

@@ -47,7 +47,7 @@ import h5py
 import numpy as np
 
 from . import provenance
-from .grid import PARAMETERS, Job, SweepSpec
+from .grid import PARAMETERS, Job, SweepSpec, label_index
 
 FORMAT = "contactst-sweep"
 FORMAT_VERSION = 1
@@ -83,33 +83,58 @@ class StoreError(Exception):
 
 
 def open_for_sweep(path: Path, spec: SweepSpec, overwrite: bool = False) -> set[str]:
-    """Make `path` a sweep file of `spec`; return the labels already stored.
+    """Make `path` a sweep file of `spec`; return the labels already done.
 
     A missing file is created.  An existing one must be a contactst sweep file
     of the same spec (same grid, contact range and solver options), else it
-    is refused untouched, unless `overwrite` (then it is replaced, once, by an
-    empty sweep file of the new spec)."""
+    is refused untouched, unless `overwrite` (then it is replaced by an empty
+    sweep file of the new spec; a file of the same spec is resumed, never
+    wiped).  Marches stored as 'failed' (an exception, no data: out of
+    memory, say) are not done: a rerun tries them again; 'partial' ones are
+    kept (a march that stops early stops at the same place when rerun)."""
     path = Path(path)
     _remove_stale_temporaries(path)
-    if path.exists() and not overwrite:
+    if path.exists():
         stored_spec, done = _inspect(path)
-        # Read back through SweepSpec, so an option added to the solver since
-        # the file was written counts as its default (which keeps the old
-        # behaviour), not as a difference.
-        try:
-            stored_spec = SweepSpec.from_json(json.dumps(stored_spec)).as_dict()
-        except (KeyError, TypeError, ValueError) as err:
-            raise StoreError(f"{path}: its sweep_spec attribute cannot be read ({err}); "
-                             "refusing to touch it") from None
-        if stored_spec != spec.as_dict():
+        if stored_spec == spec.as_dict():
+            return done
+        if not overwrite:
             raise StoreError(f"{path} holds a different sweep: " + _spec_difference(
                 stored_spec, spec.as_dict()) + ". Choose another output file, or pass "
                 "--overwrite to replace it.")
-        return done
-    if path.exists():
-        _inspect_is_ours_or_hdf5(path)
     _replace(path, lambda f: _initialise(f, spec), start_empty=True)
     return set()
+
+
+class SweepLock:
+    """An exclusive lock on a sweep file for the length of a run, so that two
+    sweeps cannot both copy-and-replace it and lose each other's marches.
+    (flock on a side file: released by the kernel when the process dies.)"""
+
+    def __init__(self, path: Path):
+        self.path = Path(path).with_name(f".{Path(path).name}.lock")
+        self._fh = None
+
+    def __enter__(self):
+        import fcntl
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "w")
+        try:
+            fcntl.flock(self._fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self._fh.close()
+            raise StoreError(f"another sweep is writing {self.path.name[1:-5]} "
+                             f"(lock {self.path}); wait for it or use another output file") from None
+        return self
+
+    def __exit__(self, *exc):
+        import fcntl
+
+        fcntl.flock(self._fh, fcntl.LOCK_UN)
+        self._fh.close()
+        self.path.unlink(missing_ok=True)
+        return False
 
 
 def write_march(path: Path, job: Job, record: dict) -> None:
@@ -179,7 +204,7 @@ def _initialise(f: h5py.File, spec: SweepSpec) -> None:
 
 def _rebuild_triads(f: h5py.File) -> None:
     a_rows, d_rows, params, phis = [], [], [], []
-    for _, g in sorted(f["marches"].items()):
+    for _, g in sorted(f["marches"].items(), key=lambda kv: label_index(kv[0])):
         if "G" not in g:
             continue
         W_mu, W_sig = g["W_over_muR"][()], g["W_over_sigma"][()]
@@ -205,7 +230,8 @@ def _rebuild_triads(f: h5py.File) -> None:
 
 
 def _inspect(path: Path) -> tuple[dict, set[str]]:
-    """The stored spec and labels of a sweep file; StoreError if it is not one."""
+    """The stored spec (normalised) and done labels of a sweep file;
+    StoreError if it is not one or cannot be read."""
     try:
         f = h5py.File(path, "r")
     except OSError as err:
@@ -215,18 +241,21 @@ def _inspect(path: Path) -> tuple[dict, set[str]]:
         if f.attrs.get("format") != FORMAT or "sweep_spec" not in f.attrs:
             raise StoreError(f"{path} is an HDF5 file but not a contactst sweep file; "
                              "refusing to touch it")
-        version = int(f.attrs.get("format_version", -1))
+        try:
+            version = int(f.attrs.get("format_version", -1))
+            # Read back through SweepSpec, so an option added to the solver
+            # since the file was written counts as its default (which keeps
+            # the old behaviour), not as a difference.
+            spec = SweepSpec.from_json(str(f.attrs["sweep_spec"])).as_dict()
+        except (KeyError, TypeError, ValueError) as err:
+            raise StoreError(f"{path}: its format_version or sweep_spec attribute cannot be "
+                             f"read ({type(err).__name__}: {err}); refusing to touch it") from None
         if version != FORMAT_VERSION:
             raise StoreError(f"{path} has sweep format version {version}; this contactst "
                              f"writes version {FORMAT_VERSION}")
-        spec = json.loads(f.attrs["sweep_spec"])
-        done = {f"{role}/{name}" for role in ("marches", "holdout") for name in f.get(role, {})}
+        done = {f"{role}/{name}" for role in ("marches", "holdout")
+                for name, g in f.get(role, {}).items() if g.attrs.get("status") != "failed"}
     return spec, done
-
-
-def _inspect_is_ours_or_hdf5(path: Path) -> None:
-    """--overwrite replaces only a sweep file: never an unrelated file by mistake."""
-    _inspect(path)
 
 
 def _spec_difference(old: dict, new: dict) -> str:
@@ -270,8 +299,10 @@ def _replace(path: Path, update, start_empty: bool = False) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = _temporary(path)
+    if not start_empty and not path.exists():
+        raise StoreError(f"{path} disappeared during the sweep; nothing was written")
     try:
-        if path.exists() and not start_empty:
+        if not start_empty:
             shutil.copyfile(path, tmp)
         else:
             tmp.unlink(missing_ok=True)
@@ -280,6 +311,8 @@ def _replace(path: Path, update, start_empty: bool = False) -> None:
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+    except OSError as err:  # disk full, read-only directory, ...
+        raise StoreError(f"cannot write {path}: {err}") from None
     finally:
         tmp.unlink(missing_ok=True)
     try:

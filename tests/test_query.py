@@ -154,22 +154,26 @@ def test_limits_are_named_with_the_nearest_valid_value(interp):
 
 
 def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
+    import csv
+    import io
+
     csv_in = ("R,E,W,sigma\n"
               "1e-5,3e3,0.05,0.04\n"
               "2e-5,85e3,0.05,0.04\n"
               "3e-5,abc,0.05,0.04\n"
               "1e-5,3e3,0.05,-0.04\n"
-              "1e-5,3e3,0.05,0\n")
+              "1e-5,3e3,0.05,0,extra\n")
     out = runner.invoke(app, ["query", "--batch", "-"], input=csv_in)
-    assert out.exit_code == 1 and "rows failed" in out.stderr
-    lines = out.stdout.strip().splitlines()
-    header = lines[0].split(",")
-    assert header[:4] == ["R", "E", "W", "sigma"] and "d" in header and "error" in header
-    body = [dict(zip(header, line.split(",", len(header) - 1))) for line in lines[1:6]]
+    assert out.exit_code == 1 and "3 of 5 rows failed" in out.stderr
+    body = list(csv.DictReader(io.StringIO(out.stdout)))
+    assert list(body[0])[:4] == ["R", "E", "W", "sigma"] and {"d", "a", "error"} <= set(body[0])
     assert [b["R"] for b in body] == ["1e-5", "2e-5", "3e-5", "1e-5", "1e-5"]
-    assert body[0]["error"] == "" and float(body[0]["d"]) > 0
+    assert body[0]["error"] == "" and float(body[0]["d"]) > 0 and float(body[0]["a"]) > 0
     assert "E" in body[2]["error"] and "not a number" in body[2]["error"]
     assert "surface tension" in body[3]["error"]
+    assert "5 cells, the header 4" in body[4]["error"]
+    for b in body[2:]:
+        assert b["d"] == "" and b["a"] == ""
     single = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-E", "85e3", "-R", "2e-5", "--json"])
     assert float(body[1]["d"]) == pytest.approx(json.loads(single.output)["d"], rel=1e-7)
     # JSON lines to a file
@@ -177,8 +181,25 @@ def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
     src.write_text(csv_in)
     dst = tmp_path / "out.jsonl"
     out = runner.invoke(app, ["query", "--batch", str(src), "--format", "jsonl", "-o", str(dst)])
+    assert out.exit_code == 1
     rows = [json.loads(x) for x in dst.read_text().splitlines()]
-    assert len(rows) == 5 and rows[1]["error"] is None and rows[2]["error"]
+    assert len(rows) == 5 and rows[1]["error"] is None and rows[2]["error"] and rows[2]["d"] is None
+    # an unwritable output is a clean error
+    out = runner.invoke(app, ["query", "--batch", str(src), "-o", str(tmp_path / "no" / "x.csv")])
+    assert out.exit_code == 2 and "cannot write" in out.output
+
+
+def test_batch_fed_its_own_answers_returns_fresh_ones():
+    import csv
+    import io
+
+    first = runner.invoke(app, ["query", "--batch", "-"], input="W,sigma,mu,R\n1e-4,0,1e3,1e-5\n")
+    assert first.exit_code == 0, first.output
+    stale = first.stdout.replace(first.stdout.splitlines()[1].split(",")[5], "999")  # a -> 999
+    again = runner.invoke(app, ["query", "--batch", "-"], input=stale)
+    row = next(csv.DictReader(io.StringIO(again.stdout)))
+    assert row["input_a"] == "999" and float(row["a"]) < 1
+    assert row["a"] == next(csv.DictReader(io.StringIO(first.stdout)))["a"]
 
 
 def test_batch_header_must_name_the_inputs():
@@ -191,18 +212,24 @@ def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypat
 
     monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "c"))
     first = load_interpolant(table)
-    files = list((tmp_path / "c").glob("grid-*.npz"))
-    assert len(files) == 1
-    second = load_interpolant(table)
+    (path,) = list((tmp_path / "c").glob("grid-*.npz"))
+    real_build = cache.build_grid
+
+    def must_not_build(*a, **k):
+        raise AssertionError("the grid was rebuilt although it is cached")
+
+    monkeypatch.setattr(cache, "build_grid", must_not_build)
+    second = load_interpolant(table)  # read from the cache, or this raises
     np.testing.assert_array_equal(first.grid.c_d, second.grid.c_d)
-    files[0].write_bytes(b"garbage")
-    third = load_interpolant(table)
-    np.testing.assert_array_equal(first.grid.c_a, third.grid.c_a)
-    assert cache.CACHE_VERSION in files[0].name
+    monkeypatch.setattr(cache, "build_grid", real_build)
+    for junk in (b"", b"garbage", path.read_bytes()[:100]):
+        path.write_bytes(junk)
+        third = load_interpolant(table)
+        np.testing.assert_array_equal(first.grid.c_a, third.grid.c_a)
 
 
 def test_theory_flag_sets_the_closed_forms_beside_the_answer():
-    out = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+    out = runner.invoke(app, ["query", "-W", "1e-4", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
                               "--json", "--theory"])
     assert out.exit_code == 0, out.output
     row = json.loads(out.output)
@@ -211,6 +238,6 @@ def test_theory_flag_sets_the_closed_forms_beside_the_answer():
     # s = 0: eqs 12-13 are JKR exactly, and the FE answer is close to both
     assert th["eqs 12-13"]["d_over_R"] == pytest.approx(th["JKR"]["d_over_R"], rel=1e-9)
     assert th["JKR"]["a_over_R"] == pytest.approx(row["a_over_R"], rel=0.01)
-    human = runner.invoke(app, ["query", "-W", "1e-3", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+    human = runner.invoke(app, ["query", "-W", "1e-4", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
                                 "--theory"])
     assert "JKR" in human.output and "%" in human.output

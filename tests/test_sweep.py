@@ -25,7 +25,7 @@ from contactst.cli.main import app
 from contactst.sweep import StoreError, parse_s_values, preset, run_sweep, with_overrides
 from contactst.sweep.grid import SweepSpec
 
-TINY_S = (0.0, 0.5, 1.0, 2.0)
+TINY_S = (0.0, 0.316227766016838, 1.0, 2.0)  # one s that %g would round
 HOLDOUT_S = (0.7,)
 TINY_ARGS = ["--preset", "quick", "--s", ",".join(map(str, TINY_S)), "--a-max", "0.06",
              "--holdout-s", "0.7"]
@@ -233,6 +233,15 @@ def test_failing_march_is_recorded_and_reported(tmp_path, monkeypatch):
         assert st[1.0] == ("partial", "injected: stopped early")
         # the failed point has no rows; the partial one keeps its contact sizes
         assert set(f["triads/parameters"][:, 0]) == {0.0, 1.0}
+    # A rerun tries the failed march again (it may have been out of memory),
+    # keeps the complete and the partial ones.
+    monkeypatch.setattr(solver, "run_march", real)
+    again = CliRunner().invoke(app, ["sweep", "-o", str(path), "--jobs", "1", "--quiet",
+                                     *TINY_ARGS[:3], "0,0.5,1", "--a-max", "0.06"])
+    assert "1 computed now" in again.output and again.exit_code == 1  # s = 1 stays partial
+    with h5py.File(path, "r") as f:
+        st = {float(g.attrs["s"]): g.attrs["status"] for g in f["marches"].values()}
+    assert st == {0.0: "complete", 0.5: "complete", 1.0: "partial"}
 
 
 # --- command line ----------------------------------------------------------------------------
@@ -246,6 +255,8 @@ def test_failing_march_is_recorded_and_reported(tmp_path, monkeypatch):
     (["--backend", "spark"], "--backend"),
     (["--backend", "dask"], "--scheduler"),
     (["--preset", "huge"], "unknown preset"),
+    (["--mesh-ratio", "1"], "mesh ratio q"),
+    (["--mesh-ratio", "nan"], "mesh ratio q"),
 ])
 def test_cli_refuses_bad_input(tmp_path, args, message):
     result = CliRunner().invoke(app, ["sweep", "-o", str(tmp_path / "x.h5"), "--preset", "quick", *args])
@@ -259,7 +270,7 @@ def test_grid_is_printed_before_work(tmp_path, reference):
     path.write_bytes(reference.read_bytes())
     result = CliRunner().invoke(app, ["sweep", "-o", str(path), *TINY_ARGS])
     assert result.exit_code == 0, result.output
-    assert "s = sigma/(mu R): 0, 0.5, 1, 2" in result.output
+    assert "s = sigma/(mu R): 0, 0.316228, 1, 2" in result.output
     assert "5 of 5 marches" in result.output and "0 computed now" in result.output
 
 
@@ -299,3 +310,20 @@ def test_csv_export_holds_the_triads(reference, tmp_path):
     assert np.all(np.isinf(rows["W_over_sigma"][s == 0]))
     bad = CliRunner().invoke(app, ["export", str(tmp_path / "nothing.h5")])
     assert bad.exit_code == 2 and "not a readable HDF5 file" in bad.output
+
+
+def test_overwrite_never_wipes_a_file_of_the_same_sweep(reference, tmp_path):
+    path = tmp_path / "copy.h5"
+    path.write_bytes(reference.read_bytes())
+    summary = run_sweep(tiny_spec(), path, jobs=1, overwrite=True)
+    assert summary.finished == [] and summary.skipped == len(TINY_S) + len(HOLDOUT_S)
+
+
+def test_a_second_sweep_on_the_same_file_is_refused(tmp_path):
+    from contactst.sweep.store import SweepLock
+
+    path = tmp_path / "busy.h5"
+    with SweepLock(path):
+        with pytest.raises(StoreError, match="another sweep is writing"):
+            run_sweep(tiny_spec(), path, jobs=1)
+    assert not path.exists()
