@@ -229,7 +229,7 @@ def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypat
 
 
 def test_theory_flag_sets_the_closed_forms_beside_the_answer():
-    out = runner.invoke(app, ["query", "-W", "1e-4", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+    out = runner.invoke(app, ["query", "-W", "1e-5", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
                               "--json", "--theory"])
     assert out.exit_code == 0, out.output
     row = json.loads(out.output)
@@ -238,6 +238,6 @@ def test_theory_flag_sets_the_closed_forms_beside_the_answer():
     # s = 0: eqs 12-13 are JKR exactly, and the FE answer is close to both
     assert th["eqs 12-13"]["d_over_R"] == pytest.approx(th["JKR"]["d_over_R"], rel=1e-9)
     assert th["JKR"]["a_over_R"] == pytest.approx(row["a_over_R"], rel=0.01)
-    human = runner.invoke(app, ["query", "-W", "1e-4", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
+    human = runner.invoke(app, ["query", "-W", "1e-5", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
                                 "--theory"])
     assert "JKR" in human.output and "%" in human.output
