@@ -31,7 +31,7 @@ import numpy as np
 
 from .contact import BondedSet, sphere_centre
 from .halfspace import HalfSpace
-from .linalg import Factorization, LinearSolveError
+from .linalg import Factorization, LinearSolveError, LinearSolver
 
 CHORD_CONTRACTION = 0.2
 
@@ -40,16 +40,149 @@ class ConvergenceError(RuntimeError):
     pass
 
 
+class _MarchPattern:
+    """The bordered tangent of every bonded set of a march in one sparsity
+    pattern, so that the direct solver's symbolic analysis is done once.
+
+    The unknowns are all dofs that are not fixed, and delta (last).  A bonded
+    node's dofs stay in the system as identity rows and columns (zero right-
+    hand side, zero solution), and its u_z couplings go to the delta row and
+    column (u_z = -delta + const), as in M = T^T K T; the delta row and column
+    hold every dof coupled to a surface node that may ever be bonded.  Each
+    assembly is then one bincount of the element matrices into this pattern.
+    """
+
+    def __init__(self, hs: HalfSpace):
+        rb, cb = hs.bulk.pattern()
+        rs, cs = hs.surface.pattern()
+        self.rows = rows = np.concatenate([rb, rs]).astype(np.int64)
+        self.cols = cols = np.concatenate([cb, cs]).astype(np.int64)
+        self.n_nodes = hs.n_nodes
+        fixed = np.zeros(hs.n_dofs, dtype=bool)
+        fixed[hs.fixed_dofs] = True
+        self.fixed = fixed
+        self.dofs = np.nonzero(~fixed)[0]                  # global order, delta last
+        g = np.full(hs.n_dofs, -1, dtype=np.int64)
+        g[self.dofs] = np.arange(self.dofs.size)
+        self.g = g
+        n = self.n = self.dofs.size + 1
+        D = self.D = n - 1
+        surf = np.zeros(hs.n_dofs, dtype=bool)
+        surf[hs.surface_nodes] = True
+        surf[hs.surface_nodes + hs.n_nodes] = True
+        surf &= ~fixed
+        surf_z = np.zeros(hs.n_dofs, dtype=bool)
+        surf_z[hs.surface_nodes + hs.n_nodes] = True
+        surf_z &= ~fixed
+        both = ~fixed[rows] & ~fixed[cols]
+        gr, gc = g[rows], g[cols]
+        zc = both & surf_z[rows]
+        diag = np.arange(n, dtype=np.int64)
+        keys = np.unique(np.concatenate([
+            gr[both] * n + gc[both],
+            D * n + gc[zc], gc[zc] * n + D,
+            diag * n + diag]))
+        self.keys = keys
+        self.nnz = keys.size
+        self.indices = (keys % n).astype(np.int32)
+        row_of = keys // n
+        self.indptr = np.searchsorted(row_of, np.arange(n + 1)).astype(np.int32)
+        up = np.nonzero(self.indices >= row_of)[0]
+        self.upper_take = up
+        self.upper_indices = self.indices[up]
+        self.upper_indptr = np.searchsorted(row_of[up], np.arange(n + 1)).astype(np.int32)
+        self.dummy = self.nnz                              # the bin of dropped entries
+        self.slot_own = np.full(rows.size, self.dummy, dtype=np.int64)
+        self.slot_own[both] = np.searchsorted(keys, gr[both] * n + gc[both])
+        self.diag_slot = np.searchsorted(keys, diag * n + diag)
+        # the entries that change with the bonded set
+        self.S = np.nonzero(both & (surf[rows] | surf[cols]))[0]
+
+    def for_bonds(self, bonds: BondedSet) -> dict:
+        """Slots and signs of the element entries for one bonded set."""
+        nd = self.fixed.size
+        bz = np.zeros(nd, dtype=bool)
+        bz[bonds.nodes + self.n_nodes] = True
+        br = np.zeros(nd, dtype=bool)
+        br[bonds.nodes] = True
+        bz &= ~self.fixed
+        br &= ~self.fixed
+        S = self.S
+        r, c = self.rows[S], self.cols[S]
+        R = np.where(bz[r], self.D, self.g[r])
+        C = np.where(bz[c], self.D, self.g[c])
+        drop = br[r] | br[c]
+        slot = self.slot_own.copy()
+        sS = np.searchsorted(self.keys, R * self.n + C)
+        sS[drop] = self.dummy
+        slot[S] = sS
+        weight = np.where(bz[r] ^ bz[c], -1.0, 1.0)
+        bonded = np.nonzero(bz | br)[0]
+        pos = self.g[bonds.free]
+        return dict(slot=np.concatenate([slot, self.diag_slot[self.g[bonded]]]),
+                    S=S, weight=weight, n_extra=bonded.size, pos=pos)
+
+    def matrix(self, values: np.ndarray, m: dict):
+        import scipy.sparse as sp
+        v = np.concatenate([values, np.ones(m["n_extra"])])
+        v[m["S"]] *= m["weight"]
+        data = np.bincount(m["slot"], weights=v, minlength=self.nnz + 1)[:self.nnz]
+        M = sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+        return M, (self.upper_indptr, self.upper_indices, data[self.upper_take])
+
+
+class _Embedded:
+    """A factorisation of the march-wide system, used for one bonded set."""
+
+    def __init__(self, fact, pos: np.ndarray, n: int):
+        self.fact, self.pos, self.n = fact, pos, n
+
+    def solve(self, b: np.ndarray, rtol: float = 1e-6) -> np.ndarray:
+        g = np.zeros(self.n)
+        g[self.pos] = b[:-1]
+        g[-1] = b[-1]
+        x = self.fact.solve(g, rtol)
+        return np.concatenate([x[self.pos], x[-1:]])
+
+
+class LinearContext:
+    """The linear algebra of one march: the back end (linalg.LinearSolver)
+    and, for the fast one, the bordered tangent assembled straight into the
+    march-wide pattern (one symbolic analysis per march)."""
+
+    def __init__(self, hs: HalfSpace, backend: str = "auto"):
+        self.hs = hs
+        self.solver = LinearSolver(backend)
+        self._pattern = _MarchPattern(hs) if self.solver.fast else None
+        self._maps: tuple | None = None
+
+    def factorize(self, bonds: BondedSet, x: np.ndarray):
+        hs = self.hs
+        if not self.solver.fast:
+            return Factorization((bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr())
+        key = (id(bonds), bonds.version)
+        if self._maps is None or self._maps[0] != key:
+            self._maps = (key, self._pattern.for_bonds(bonds))
+        m = self._maps[1]
+        vals = np.concatenate([hs.bulk.tangent_values(x),
+                               hs.s * hs.surface.local_hessians(x).ravel()])
+        M, upper = self._pattern.matrix(vals, m)
+        return _Embedded(self.solver.factorize(M, "march", upper), m["pos"], self._pattern.n)
+
+
 class BorderedLU:
     """LU of the bordered tangent M at one state, for one bonded set."""
 
-    def __init__(self, hs: HalfSpace, bonds: BondedSet, x: np.ndarray):
+    def __init__(self, hs: HalfSpace, bonds: BondedSet, x: np.ndarray,
+                 linear: LinearContext | None = None):
         self.bonds = bonds
         self.version = bonds.version
-        M = (bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr()
         try:
-            self.lu = Factorization(M)
-            e = np.zeros(M.shape[0])
+            if linear is None:
+                self.lu = Factorization((bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr())
+            else:
+                self.lu = linear.factorize(bonds, x)
+            e = np.zeros(bonds.n_unknowns)
             e[-1] = 1.0
             self.z2 = self.lu.solve(e)
         except LinearSolveError as err:
@@ -126,7 +259,8 @@ def _rhs(hs, bonds, x, delta, mode, node, load):
 def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
                 mode: str, node: int | None = None, delta: float | None = None,
                 load: float = 0.0, lu: BorderedLU | None = None, xtol: float = 1e-10,
-                max_iter: int = 40, min_jacobian: float = 0.05) -> State:
+                max_iter: int = 40, min_jacobian: float = 0.05,
+                linear: LinearContext | None = None) -> State:
     """Equilibrium state from the initial guess (x0, delta0).
 
     `lu`, a factorisation for the same bonded set at a nearby state, is used
@@ -146,7 +280,7 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
     fresh, n_fact = False, 0
     for it in range(1, max_iter + 1):
         if lu is None:
-            lu = BorderedLU(hs, bonds, x)
+            lu = BorderedLU(hs, bonds, x, linear)
             fresh, n_fact = True, n_fact + 1
         dy = -lu.solve(mode, b, row)
         # Converged when the step is below xtol, or when the residual is at
@@ -185,8 +319,9 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
                            f"(last step {np.max(np.abs(dy)):.1e}, residual {merit:.1e})")
 
 
-def fixed_contact_tangent(hs: HalfSpace, bonds: BondedSet, state: State):
+def fixed_contact_tangent(hs: HalfSpace, bonds: BondedSet, state: State,
+                          linear: LinearContext | None = None):
     """dx/d(delta) at fixed contact, the stiffness dP/d(delta) and the fresh
     factorisation they came from (at this state, for this bonded set)."""
-    lu = BorderedLU(hs, bonds, state.x)
+    lu = BorderedLU(hs, bonds, state.x, linear)
     return lu.path_rate(hs.n_dofs, hs.n_nodes), lu.stiffness, lu

@@ -1,24 +1,66 @@
-"""The sparse direct solver behind one small interface.
+"""The sparse direct solvers behind one small interface.
 
-SuperLU (scipy) factorises the saddle-point tangent once; the factorisation
-is then reused for as many right-hand sides as Newton wants (chord steps).
+Two back ends factorise the saddle-point tangent; a factorisation is then
+reused for as many right-hand sides as Newton wants (chord steps):
+
+- SuperLU (scipy, always there): a general LU with COLAMD ordering, the
+  symbolic analysis redone at every factorisation;
+- MKL PARDISO (optional extra ``fast``: the ``pypardiso`` wheel ships MKL),
+  called directly for the symmetric-indefinite LDL^T (Bunch-Kaufman pivoting,
+  weighted matching, METIS ordering) with the symbolic analysis done once per
+  sparsity pattern and shared by up to ``MAX_FACTORS`` live numeric
+  factorisations (Newton keeps several: the loaded state's, the unloaded
+  state's, ...).  The pattern of the bordered tangent changes only when a
+  node is bonded.
+
 Every solve's relative residual is checked against the matrix it was asked
-about, with iterative refinement, so a bad pivot or a stale factorisation
-cannot hand Newton a wrong step silently.
+about, with iterative refinement, so a bad pivot, a perturbed pivot of
+PARDISO or a stale factorisation cannot hand Newton a wrong step silently.
+Where PARDISO fails (an error code, or a solve that refinement cannot bring
+to the tolerance) that matrix is factorised again by SuperLU.
 """
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import glob
+import os
+import sys
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+
+BACKENDS = ("auto", "pardiso", "superlu")
+MAX_FACTORS = 8  # numeric factorisations sharing one PARDISO analysis
 
 
 class LinearSolveError(RuntimeError):
     pass
 
 
+def _refined_solve(A, solve1, b: np.ndarray, rtol: float, refinements: int) -> np.ndarray:
+    x = solve1(b)
+    nb = np.linalg.norm(b)
+    for _ in range(refinements):
+        r = A @ x - b
+        if not nb or np.linalg.norm(r) <= rtol * nb:
+            break
+        x -= solve1(r)
+    else:
+        r = A @ x - b
+        if nb and np.linalg.norm(r) > rtol * nb:
+            raise LinearSolveError(
+                f"linear solve residual {np.linalg.norm(r) / nb:.1e} > {rtol:.0e}")
+    if not np.all(np.isfinite(x)):
+        raise LinearSolveError("non-finite solution of the linear system")
+    return x
+
+
 class Factorization:
+    """SuperLU (the reference back end)."""
+
     def __init__(self, A: sp.spmatrix):
         self.A = A.tocsc()
         try:
@@ -27,22 +69,217 @@ class Factorization:
             raise LinearSolveError(f"singular tangent: {err}") from err
 
     def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
-        x = self.lu.solve(b)
-        nb = np.linalg.norm(b)
-        for _ in range(refinements):
-            r = self.A @ x - b
-            if not nb or np.linalg.norm(r) <= rtol * nb:
-                break
-            x -= self.lu.solve(r)
-        else:
-            r = self.A @ x - b
-            if nb and np.linalg.norm(r) > rtol * nb:
-                raise LinearSolveError(
-                    f"linear solve residual {np.linalg.norm(r) / nb:.1e} > {rtol:.0e}")
-        if not np.all(np.isfinite(x)):
-            raise LinearSolveError("non-finite solution of the linear system")
-        return x
+        return _refined_solve(self.A, self.lu.solve, b, rtol, refinements)
 
 
 def solve(A: sp.spmatrix, b: np.ndarray, rtol: float = 1e-6) -> np.ndarray:
     return Factorization(A).solve(b, rtol)
+
+
+# -- MKL PARDISO ---------------------------------------------------------------
+
+_MKL = None  # the pardiso entry point, or False when MKL is not there
+
+
+def _find_mkl_rt():
+    path = os.environ.get("PYPARDISO_MKL_RT") or ctypes.util.find_library("mkl_rt")
+    if path:
+        return [path]
+    hits = glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True)
+    return sorted(hits, key=len)
+
+
+def _pardiso():
+    """MKL's pardiso(), loaded once; None when it is not installed."""
+    global _MKL
+    if _MKL is None:
+        _MKL = False
+        try:
+            import pypardiso  # noqa: F401  (the wheel that brings MKL along)
+        except ImportError:
+            return None
+        for path in _find_mkl_rt():
+            try:
+                fn = ctypes.CDLL(path).pardiso
+            except (OSError, AttributeError):
+                continue
+            fn.restype = None
+            fn.argtypes = [ctypes.c_void_p] * 16
+            _MKL = fn
+            break
+    return _MKL or None
+
+
+def pardiso_available() -> bool:
+    return _pardiso() is not None
+
+
+def _int(v: int):
+    return ctypes.byref(ctypes.c_int32(v))
+
+
+class PardisoAnalysis:
+    """PARDISO's symbolic analysis of one symmetric sparsity pattern (upper
+    triangle, CSR, sorted), shared by up to MAX_FACTORS numeric factors."""
+
+    MTYPE = -2  # real symmetric indefinite
+
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray, data: np.ndarray):
+        self.fn = _pardiso()
+        self.n = indptr.size - 1
+        self.ia = np.ascontiguousarray(indptr, dtype=np.int32) + 1  # one-based
+        self.ja = np.ascontiguousarray(indices, dtype=np.int32) + 1
+        self.pt = np.zeros(64, dtype=np.int64)
+        self.iparm = np.zeros(64, dtype=np.int32)
+        ip = self.iparm
+        ip[0] = 1    # iparm set here, not defaults
+        ip[1] = 2    # METIS nested dissection
+        ip[9] = 8    # pivot perturbation 1e-8 (refinement below repairs it)
+        ip[10] = 1   # symmetric scaling  } weighted matching: the robust choice
+        ip[12] = 1   # weighted matching  } for saddle-point matrices
+        ip[17] = -1  # report nnz(L)
+        ip[20] = 1   # Bunch-Kaufman 1x1 and 2x2 pivots
+        self.free_slots = list(range(MAX_FACTORS, 0, -1))
+        self.live = True
+        self._call(11, 1, data)
+
+    def _call(self, phase: int, mnum: int, data: np.ndarray, b: np.ndarray | None = None):
+        if b is None:
+            b = x = np.zeros(1)
+            nrhs = 1
+        else:
+            b = np.asfortranarray(b, dtype=np.float64)
+            x = np.zeros_like(b)
+            nrhs = 1 if b.ndim == 1 else b.shape[1]
+        err = ctypes.c_int32(0)
+        self.fn(self.pt.ctypes.data, _int(MAX_FACTORS), _int(mnum), _int(self.MTYPE),
+                _int(phase), _int(self.n), data.ctypes.data, self.ia.ctypes.data,
+                self.ja.ctypes.data, None, _int(nrhs), self.iparm.ctypes.data, _int(0),
+                b.ctypes.data, x.ctypes.data, ctypes.byref(err))
+        if err.value != 0:
+            raise LinearSolveError(f"PARDISO error {err.value} in phase {phase}")
+        return x
+
+    def acquire(self) -> int | None:
+        return self.free_slots.pop() if self.free_slots else None
+
+    def release(self, slot: int) -> None:
+        if not self.live:
+            return
+        try:
+            self._call(0, slot, np.zeros(1))  # free the numeric factor of this slot
+        except LinearSolveError:
+            pass
+        self.free_slots.append(slot)
+
+    def __del__(self):
+        if getattr(self, "live", False) and _MKL:
+            self.live = False
+            try:
+                self._call(-1, 1, np.zeros(1))
+            except Exception:
+                pass
+
+
+class PardisoFactorization:
+    """One numeric LDL^T of `A` (full symmetric CSR, for the residual check)
+    whose upper triangle `upper_data` is in the pattern of `analysis`."""
+
+    def __init__(self, A: sp.csr_matrix, analysis: PardisoAnalysis, slot: int,
+                 upper_data: np.ndarray):
+        self.A = A
+        self.analysis = analysis
+        self.slot = slot
+        self.data = np.ascontiguousarray(upper_data, dtype=np.float64)
+        try:
+            analysis._call(22, slot, self.data)
+        except LinearSolveError:
+            analysis.release(slot)
+            self.slot = None
+            raise
+
+    def _solve1(self, b: np.ndarray) -> np.ndarray:
+        return self.analysis._call(33, self.slot, self.data, b)
+
+    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+        return _refined_solve(self.A, self._solve1, b, rtol, refinements)
+
+    def __del__(self):
+        if getattr(self, "slot", None) is not None:
+            self.analysis.release(self.slot)
+            self.slot = None
+
+
+class _Fallback:
+    """A PARDISO factorisation that falls back to SuperLU on the same matrix
+    when one of its solves fails the residual check."""
+
+    def __init__(self, A: sp.csr_matrix, fast: PardisoFactorization):
+        self.A = A
+        self.fast = fast
+        self.slow = None
+
+    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+        if self.fast is not None:
+            try:
+                return self.fast.solve(b, rtol, refinements)
+            except LinearSolveError:
+                self.fast = None  # free the slot
+        if self.slow is None:
+            self.slow = Factorization(self.A)
+        return self.slow.solve(b, rtol, refinements)
+
+
+class LinearSolver:
+    """Factorisations for one march: SuperLU, or PARDISO with the symbolic
+    analysis kept per sparsity pattern (key: any hashable that changes when
+    the pattern does)."""
+
+    def __init__(self, backend: str = "auto"):
+        if backend not in BACKENDS:
+            raise ValueError(f"linear solver must be one of {BACKENDS}, got {backend!r}")
+        if backend == "pardiso" and not pardiso_available():
+            raise ValueError("linear_solver='pardiso' needs the optional extra 'fast' "
+                             "(pip install 'contactst[fast]')")
+        self.backend = "pardiso" if backend != "superlu" and pardiso_available() else "superlu"
+        self._key = None
+        self._analysis: PardisoAnalysis | None = None
+        self.analyses = 0
+        self.fallbacks = 0
+
+    @property
+    def fast(self) -> bool:
+        return self.backend == "pardiso"
+
+    def factorize(self, A: sp.csr_matrix, key=None, upper=None):
+        """Factorisation of the symmetric matrix A (CSR).  For PARDISO,
+        `upper` = (indptr, indices, data) of A's upper triangle in a pattern
+        that depends on `key` only (computed from A when not given)."""
+        if not self.fast:
+            return Factorization(A)
+        if upper is None:
+            U = sp.triu(A, format="csr")
+            U.sort_indices()
+            upper = (U.indptr, U.indices, U.data)
+            key = ("pattern", A.shape, hash(U.indptr.tobytes()), hash(U.indices.tobytes()))
+        indptr, indices, data = upper
+        try:
+            slot = None
+            if self._analysis is not None and self._key == key:
+                slot = self._analysis.acquire()
+            if slot is not None:
+                fast = PardisoFactorization(A, self._analysis, slot, data)
+                if self._analysis.iparm[13] == 0:
+                    return _Fallback(A, fast)
+                # perturbed pivots: the ordering and matching of the analysis
+                # no longer suit these values; analyse this matrix afresh
+                del fast
+            self._analysis = PardisoAnalysis(indptr, indices, data)
+            self._key = key
+            self.analyses += 1
+            slot = self._analysis.acquire()
+            return _Fallback(A, PardisoFactorization(A, self._analysis, slot, data))
+        except LinearSolveError:
+            self.fallbacks += 1
+            self._analysis, self._key = None, None
+            return Factorization(A)

@@ -24,7 +24,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .contact import BondedSet, gap, polar_angle, sphere_centre
-from .equilibrium import ConvergenceError, State, fixed_contact_tangent, solve_state
+from .equilibrium import (ConvergenceError, LinearContext, State, fixed_contact_tangent,
+                          solve_state)
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
 from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
@@ -47,6 +48,9 @@ class SolverOptions:
                   energy then agree to 5.4e-4 with 3 samples, 5.5e-3 with 1
                   (0: Hermite's rule on end values and slopes, 1% off).
     profile_radius: surface profiles are kept for r <= profile_radius R.
+    linear_solver: 'auto' (MKL PARDISO when the optional extra 'fast' is
+                  installed, else SuperLU), 'pardiso' or 'superlu'.  The
+                  results agree to round-off (tests/test_fast_path.py).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -55,6 +59,7 @@ class SolverOptions:
     xtol: float = 1e-10
     max_newton: int = 25
     profile_radius: float = 4.0
+    linear_solver: str = "auto"
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -124,7 +129,8 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     k = seed.size
     profile_nodes = nodes[Xr <= options.profile_radius]
     n_vertices = hs.mesh.p.shape[1]  # P2 numbering: vertices first, then edges
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton)
+    linear = LinearContext(hs, options.linear_solver)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
 
     rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
                                "pr", "pz", "it", "nf")}
@@ -165,7 +171,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 else:
                     w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
             bonds.bond(node, offset)
-            rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded)
+            rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded, linear)
             if node >= n_vertices:
                 carry_its += loaded.iterations
                 carry_fact += loaded.factorizations + 1
@@ -200,7 +206,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 if unloaded.factorizations:
                     k_un = unloaded.lu.stiffness
                 else:
-                    k_un = fixed_contact_tangent(hs, bonds, unloaded)[1]
+                    k_un = fixed_contact_tangent(hs, bonds, unloaded, linear)[1]
                     n_fact += 1
                 w_unload = _hermite(loaded.delta, unloaded.delta, loaded.load, 0.0, k_load, k_un)
             else:
@@ -300,7 +306,7 @@ def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,
             last = err
     state, step = start, None
     for _ in range(max_substeps):
-        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         target = _predicted_touch_depth(hs, state, dxdd, node)
         if step is None:
             step = max(state.delta, 1e-12)
@@ -341,7 +347,7 @@ def _at_depth(hs: HalfSpace, bonds: BondedSet, guess_x: np.ndarray, delta: float
         last = err
     state, step = start, abs(delta - start.delta) / 2
     for _ in range(max_substeps):
-        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         d_new = delta if abs(delta - state.delta) <= step else \
             state.delta + np.sign(delta - state.delta) * step
         try:
@@ -380,7 +386,7 @@ def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k:
         try:
             state = solve_state(hs, bonds, state.x + (d_new - state.delta) * rate, d_new,
                                 mode="fixed", delta=d_new, lu=lu, **solve_kw)
-            rate, k, lu = fixed_contact_tangent(hs, bonds, state)
+            rate, k, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         except ConvergenceError as err:
             last, step = err, step * 0.5
     raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps "
