@@ -14,6 +14,7 @@ Global unknowns: ``u_r`` at the P2 nodes ``[0, N2)``, ``u_z`` at
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 from skfem import Basis, ElementTriP1, ElementTriP2, MeshTri
 
 from . import neohooke
@@ -55,13 +56,31 @@ class Bulk:
         self.p_dofs = pb.element_dofs + 2 * ub.N          # (3, E)
         self.dofs = np.vstack([self.u_dofs, self.p_dofs])  # (15, E)
 
+        # The same contractions as global sparse operators (only the non-zero
+        # blocks of B): H = Bg x at all quadrature points, in the (i, e, q)
+        # order, and q = Pg x; the residual is Bg^T (P dV) + Pg^T (...), the
+        # scatter to the global dofs included.
+        comp = [(0, slice(0, 6)), (1, slice(0, 6)), (4, slice(0, 6)),
+                (2, slice(6, 12)), (3, slice(6, 12))]
+        rows, cols, vals = [], [], []
+        eq = np.arange(E * Q).reshape(E, Q)
+        for i, a in comp:
+            rows.append(np.repeat((i * E * Q + eq)[:, :, None], 6, axis=2).ravel())
+            cols.append(np.repeat(self.u_dofs[a].T[:, None, :], Q, axis=1).ravel())
+            vals.append(B[:, :, i, a].ravel())
+        self._Bg = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows),
+                                  np.concatenate(cols))), shape=(5 * E * Q, self.n_dofs))
+        self._BgT = self._Bg.T.tocsr()
+        self._Pg = sp.csr_matrix((self.psi.ravel(), (np.repeat(eq.ravel(), 3),
+                                  np.repeat(self.p_dofs.T[:, None, :], Q, axis=1).ravel())),
+                                 shape=(E * Q, self.n_dofs))
+        self._PgT = self._Pg.T.tocsr()
+
     # -- kinematics -----------------------------------------------------------
     def fields(self, x: np.ndarray):
         """H = F - I (5, E, Q) and q = p - mu (E, Q) at the quadrature points."""
-        ue = x[self.u_dofs].T                                   # (E, 12)
-        H = np.einsum("eqia,ea->ieq", self.B, ue)
-        q = np.einsum("eqb,be->eq", self.psi, x[self.p_dofs])
-        return H, q
+        E, Q = self.dV.shape
+        return (self._Bg @ x).reshape(5, E, Q), (self._Pg @ x).reshape(E, Q)
 
     # -- energy, residual, tangent ---------------------------------------------
     def stored_energy(self, x: np.ndarray) -> float:
@@ -81,10 +100,8 @@ class Bulk:
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)
         P = neohooke.stress(H, q, self.mu) * self.dV           # (5, E, Q)
-        Ru = np.einsum("ieq,eqia->ea", P, self.B)              # (E, 12)
-        Rp = -np.einsum("eq,eqb->eb", neohooke.volume_change(H) * self.dV, self.psi)
-        R = np.bincount(self.u_dofs.T.ravel(), Ru.ravel(), minlength=self.n_dofs)
-        R += np.bincount(self.p_dofs.T.ravel(), Rp.ravel(), minlength=self.n_dofs)
+        R = self._BgT @ P.ravel()
+        R -= self._PgT @ (neohooke.volume_change(H) * self.dV).ravel()
         return R
 
     def local_tangents(self, x: np.ndarray):
