@@ -7,7 +7,7 @@ reused for as many right-hand sides as Newton wants (chord steps):
   symbolic analysis redone at every factorisation;
 - MKL PARDISO (optional extra ``fast``: the ``pypardiso`` wheel ships MKL),
   called directly for the symmetric-indefinite LDL^T (Bunch-Kaufman pivoting,
-  weighted matching, METIS ordering) with the symbolic analysis done once per
+  weighted matching, minimum-degree ordering) with the symbolic analysis done once per
   sparsity pattern and shared by up to ``MAX_FACTORS`` live numeric
   factorisations (Newton keeps several: the loaded state's, the unloaded
   state's, ...).  The pattern of the bordered tangent changes only when a
@@ -133,7 +133,7 @@ class PardisoAnalysis:
         self.iparm = np.zeros(64, dtype=np.int32)
         ip = self.iparm
         ip[0] = 1    # iparm set here, not defaults
-        ip[1] = 2    # METIS nested dissection
+        ip[1] = 0    # minimum degree (AMD): less fill here than METIS, 12 vs 16 ms
         ip[9] = 8    # pivot perturbation 1e-8 (refinement below repairs it)
         ip[10] = 1   # symmetric scaling  } weighted matching: the robust choice
         ip[12] = 1   # weighted matching  } for saddle-point matrices
