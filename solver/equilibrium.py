@@ -177,6 +177,7 @@ class BorderedLU:
                  linear: LinearContext | None = None):
         self.bonds = bonds
         self.version = bonds.version
+        self.delta = np.nan  # the depth of the state it was factorised at, where known
         try:
             if linear is None:
                 self.lu = Factorization((bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr())
@@ -281,6 +282,7 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
     for it in range(1, max_iter + 1):
         if lu is None:
             lu = BorderedLU(hs, bonds, x, linear)
+            lu.delta = float(y[-1])
             fresh, n_fact = True, n_fact + 1
         dy = -lu.solve(mode, b, row)
         # Converged when the step is below xtol, or when the residual is at
@@ -324,4 +326,5 @@ def fixed_contact_tangent(hs: HalfSpace, bonds: BondedSet, state: State,
     """dx/d(delta) at fixed contact, the stiffness dP/d(delta) and the fresh
     factorisation they came from (at this state, for this bonded set)."""
     lu = BorderedLU(hs, bonds, state.x, linear)
+    lu.delta = state.delta
     return lu.path_rate(hs.n_dofs, hs.n_nodes), lu.stiffness, lu

@@ -194,10 +194,22 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             ns = options.unload_samples
             deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
             loads = [loaded.load]
+            # Interior samples: predicted by the cubic Hermite interpolant of
+            # the unloading path between its ends (path rates from the loaded
+            # state's tangent and from the unload's last factorisation), and
+            # solved by chord steps with the factorisation nearest in delta.
+            rate_un = unloaded.lu.path_rate(hs.n_dofs, hs.n_nodes) \
+                if unloaded.lu is not None else rate
+            near = [lu_ for lu_ in (lu, unloaded.lu) if lu_ is not None]
             for j, dj in enumerate(deltas[1:-1], start=1):
                 w = j / (ns + 1)
-                st = _at_depth(hs, bonds, (1 - w) * loaded.x + w * unloaded.x, dj, loaded,
-                               unloaded.lu, solve_kw)
+                guess = _hermite_path(w, loaded.delta, unloaded.delta, loaded.x, unloaded.x,
+                                      rate, rate_un)
+                lu_j = min(near, key=lambda f: abs(f.delta - dj) if np.isfinite(f.delta)
+                           else np.inf)
+                st = _at_depth(hs, bonds, guess, dj, loaded, lu_j, solve_kw)
+                if st.factorizations and st.lu is not None:
+                    near.append(st.lu)
                 loads.append(st.load)
                 its += st.iterations
                 n_fact += st.factorizations
@@ -401,6 +413,15 @@ def _hermite(d0: float, d1: float, p0: float, p1: float, k0: float, k1: float) -
     """int_{d0}^{d1} P d(delta) from end values and slopes (exact for cubics)."""
     h = d1 - d0
     return 0.5 * h * (p0 + p1) + h * h / 12.0 * (k0 - k1)
+
+
+def _hermite_path(w, d0, d1, x0, x1, r0, r1):
+    """State at fraction w of the way from (d0, x0) to (d1, x1) on the cubic
+    Hermite interpolant with end rates dx/d(delta) r0, r1."""
+    h = d1 - d0
+    h00, h10 = 2 * w**3 - 3 * w**2 + 1, w**3 - 2 * w**2 + w
+    h01, h11 = -2 * w**3 + 3 * w**2, w**3 - w**2
+    return h00 * x0 + h01 * x1 + h * (h10 * r0 + h11 * r1)
 
 
 def _integrate(x: np.ndarray, y: np.ndarray) -> float:
