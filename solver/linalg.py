@@ -9,7 +9,7 @@ reused for as many right-hand sides as Newton wants (chord steps):
   called directly for the symmetric-indefinite LDL^T (Bunch-Kaufman pivoting,
   weighted matching, minimum-degree ordering) with the symbolic analysis done once per
   sparsity pattern and shared by up to ``MAX_FACTORS`` live numeric
-  factorisations (Newton keeps several: the loaded state's, the unloaded
+  factorisations (the march keeps several: the loaded state's, the unloaded
   state's, ...).  The pattern of the bordered tangent changes only when a
   node is bonded.
 
@@ -33,7 +33,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 BACKENDS = ("auto", "pardiso", "superlu")
-MAX_FACTORS = 8  # numeric factorisations sharing one PARDISO analysis
+MAX_FACTORS = 32  # live numeric factorisations sharing one PARDISO analysis
 
 
 class LinearSolveError(RuntimeError):
