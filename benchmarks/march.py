@@ -1,7 +1,8 @@
 """Benchmark: one full march (default s = 1, contact line to the equator) on one
 core, with where the time goes.
 
-    python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--out FILE.json]
+    python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--linear-solver auto]
+                               [--out FILE.json]
 
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
@@ -18,14 +19,23 @@ import json
 import pstats
 import time
 
-from contactst.solver import MeshOptions, SolverOptions, run_march
+from contactst.solver import MeshOptions, SolverOptions, linalg, run_march
+from contactst.solver.bulk import Bulk
+from contactst.solver.equilibrium import _MarchPattern
+from contactst.solver.halfspace import HalfSpace
+from contactst.solver.surface import Surface
 
 
-def stat_of(stats: pstats.Stats, name: str):
-    for (file, line, func), (cc, nc, tt, ct, callers) in stats.stats.items():
-        if func == name or f"{file}:{func}".endswith(name):
-            return nc, ct
-    return 0, 0.0
+def stat_of(stats: pstats.Stats, *funcs):
+    """Calls and cumulative seconds of the given functions, summed."""
+    n_tot, t_tot = 0, 0.0
+    for fn in funcs:
+        code = fn.__code__
+        key = (code.co_filename, code.co_firstlineno, code.co_name)
+        if key in stats.stats:
+            cc, nc, tt, ct, callers = stats.stats[key]
+            n_tot, t_tot = n_tot + nc, t_tot + ct
+    return n_tot, t_tot
 
 
 def main() -> None:
@@ -33,10 +43,12 @@ def main() -> None:
     ap.add_argument("--s", type=float, default=1.0)
     ap.add_argument("--q", type=float, default=MeshOptions().q)
     ap.add_argument("--phi-max", type=float, default=90.0)
+    ap.add_argument("--linear-solver", default=SolverOptions().linear_solver,
+                    choices=linalg.BACKENDS)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
 
-    opts = SolverOptions(mesh=MeshOptions(q=args.q))
+    opts = SolverOptions(mesh=MeshOptions(q=args.q), linear_solver=args.linear_solver)
     prof = cProfile.Profile()
     t0 = time.perf_counter()
     prof.enable()
@@ -45,20 +57,23 @@ def main() -> None:
     wall = time.perf_counter() - t0
     st = pstats.Stats(prof)
     parts = {
-        "factorisation (splu)": "linalg.py:__init__",
-        "back-substitution": "linalg.py:solve",
-        "tangent assembly": "halfspace.py:tangent",
-        "residual assembly": "halfspace.py:residual",
+        "factorisation": (linalg.Factorization.__init__, linalg.PardisoFactorization.__init__),
+        "symbolic analysis (PARDISO)": (linalg.PardisoAnalysis.__init__,),
+        "back-substitution": (linalg.Factorization.solve, linalg.PardisoFactorization.solve),
+        "tangent assembly": (HalfSpace.tangent, Bulk.tangent_values,
+                             Surface.local_hessians, _MarchPattern.matrix),
+        "residual assembly": (HalfSpace.residual,),
     }
     report = {
         "s": args.s, "q": args.q, "phi_max_deg": args.phi_max,
+        "linear_solver": linalg.LinearSolver(args.linear_solver).backend,
         "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
         "newton_iterations": int(result.newton_iterations.sum()),
         "factorisations": int(result.factorizations.sum()),
         "wall_s": round(wall, 1), "failure": result.failure,
     }
-    for label, key in parts.items():
-        n, t = stat_of(st, key)
+    for label, funcs in parts.items():
+        n, t = stat_of(st, *funcs)
         report[label] = {"calls": n, "total_s": round(t, 2),
                          "per_call_ms": round(1e3 * t / n, 2) if n else None}
     print(json.dumps(report, indent=2))
