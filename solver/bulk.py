@@ -113,7 +113,7 @@ class Bulk:
         Bt = self.B.transpose(0, 3, 1, 2).reshape(E, 12, Q * 5)
         Kuu = np.matmul(Bt, AB.reshape(E, Q * 5, 12))
         dJB = np.einsum("ieq,eqia->eqa", neohooke.cofactor(H), self.B)
-        Kup = -np.einsum("eqa,eqb->eab", dJB * self.dV[:, :, None], self.psi)
+        Kup = -np.matmul(dJB.transpose(0, 2, 1), self.psi * self.dV[:, :, None])
         return Kuu, Kup
 
     def tangent_values(self, x: np.ndarray) -> np.ndarray:

@@ -138,7 +138,7 @@ class _Embedded:
         self.fact, self.pos, self.n = fact, pos, n
 
     def solve(self, b: np.ndarray, rtol: float = 1e-6) -> np.ndarray:
-        g = np.zeros(self.n)
+        g = np.zeros((self.n,) + b.shape[1:])
         g[self.pos] = b[:-1]
         g[-1] = b[-1]
         x = self.fact.solve(g, rtol)
@@ -171,23 +171,41 @@ class LinearContext:
 
 
 class BorderedLU:
-    """LU of the bordered tangent M at one state, for one bonded set."""
+    """LU of the bordered tangent M at one state, for one bonded set.
+
+    z2 = M^-1 e_delta is computed at once on the reference path; on the fast
+    path it waits for the first Newton step that needs it and is then solved
+    together with it (two right-hand sides, one pass over the factor)."""
 
     def __init__(self, hs: HalfSpace, bonds: BondedSet, x: np.ndarray,
                  linear: LinearContext | None = None):
         self.bonds = bonds
         self.version = bonds.version
         self.delta = np.nan  # the depth of the state it was factorised at, where known
+        self._z2 = None
         try:
             if linear is None:
                 self.lu = Factorization((bonds.Tt @ hs.tangent(x) @ bonds.T).tocsr())
             else:
                 self.lu = linear.factorize(bonds, x)
-            e = np.zeros(bonds.n_unknowns)
-            e[-1] = 1.0
-            self.z2 = self.lu.solve(e)
+            if linear is None or not linear.solver.fast:
+                self._z2 = self.lu.solve(self._e())
         except LinearSolveError as err:
             raise ConvergenceError(f"tangent: {err}") from err
+
+    def _e(self) -> np.ndarray:
+        e = np.zeros(self.bonds.n_unknowns)
+        e[-1] = 1.0
+        return e
+
+    @property
+    def z2(self) -> np.ndarray:
+        if self._z2 is None:
+            try:
+                self._z2 = self.lu.solve(self._e())
+            except LinearSolveError as err:
+                raise ConvergenceError(f"tangent: {err}") from err
+        return self._z2
 
     @property
     def stiffness(self) -> float:
@@ -208,8 +226,13 @@ class BorderedLU:
         try:
             if mode == "load":
                 return self.lu.solve(b)
-            z1 = self.lu.solve(np.concatenate([b[:-1], [0.0]]) if mode == "touch"
-                               else np.concatenate([b, [0.0]]))
+            rhs = np.concatenate([b[:-1], [0.0]]) if mode == "touch" \
+                else np.concatenate([b, [0.0]])
+            if self._z2 is None:
+                z = self.lu.solve(np.column_stack([rhs, self._e()]))
+                z1, self._z2 = z[:, 0].copy(), z[:, 1].copy()
+            else:
+                z1 = self.lu.solve(rhs)
         except LinearSolveError as err:
             raise ConvergenceError(f"{mode} state: {err}") from err
         if mode == "fixed":

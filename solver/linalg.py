@@ -41,18 +41,24 @@ class LinearSolveError(RuntimeError):
 
 
 def _refined_solve(A, solve1, b: np.ndarray, rtol: float, refinements: int) -> np.ndarray:
+    """x = A^-1 b (b a vector or a few columns), refined until every column's
+    relative residual is below rtol."""
     x = solve1(b)
-    nb = np.linalg.norm(b)
+    nb = np.linalg.norm(b, axis=0)
+
+    def bad(r):
+        return np.any(np.linalg.norm(r, axis=0) > rtol * nb)
+
     for _ in range(refinements):
         r = A @ x - b
-        if not nb or np.linalg.norm(r) <= rtol * nb:
+        if not bad(r):
             break
         x -= solve1(r)
     else:
         r = A @ x - b
-        if nb and np.linalg.norm(r) > rtol * nb:
-            raise LinearSolveError(
-                f"linear solve residual {np.linalg.norm(r) / nb:.1e} > {rtol:.0e}")
+        if bad(r):
+            rel = np.max(np.linalg.norm(r, axis=0) / np.where(nb > 0, nb, 1.0))
+            raise LinearSolveError(f"linear solve residual {rel:.1e} > {rtol:.0e}")
     if not np.all(np.isfinite(x)):
         raise LinearSolveError("non-finite solution of the linear system")
     return x
