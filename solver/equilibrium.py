@@ -31,7 +31,7 @@ import numpy as np
 
 from .contact import BondedSet, sphere_centre
 from .halfspace import HalfSpace
-from .linalg import Factorization, LinearSolveError, LinearSolver
+from .linalg import Factorization, LinearSolveError, LinearSolver, SymmetricUpper
 
 CHORD_CONTRACTION = 0.2
 
@@ -57,6 +57,7 @@ class _MarchPattern:
         rs, cs = hs.surface.pattern()
         self.rows = rows = np.concatenate([rb, rs]).astype(np.int64)
         self.cols = cols = np.concatenate([cb, cs]).astype(np.int64)
+        self.n_bulk = rb.size
         self.n_nodes = hs.n_nodes
         fixed = np.zeros(hs.n_dofs, dtype=bool)
         fixed[hs.fixed_dofs] = True
@@ -99,7 +100,8 @@ class _MarchPattern:
         self.S = np.nonzero(both & (surf[rows] | surf[cols]))[0]
 
     def for_bonds(self, bonds: BondedSet) -> dict:
-        """Slots and signs of the element entries for one bonded set."""
+        """Slots and signs of the element entries for one bonded set, in the
+        upper triangle (all PARDISO needs; the matrix is symmetric)."""
         nd = self.fixed.size
         bz = np.zeros(nd, dtype=bool)
         bz[bonds.nodes + self.n_nodes] = True
@@ -111,24 +113,33 @@ class _MarchPattern:
         r, c = self.rows[S], self.cols[S]
         R = np.where(bz[r], self.D, self.g[r])
         C = np.where(bz[c], self.D, self.g[c])
-        drop = br[r] | br[c]
-        slot = self.slot_own.copy()
         sS = np.searchsorted(self.keys, R * self.n + C)
-        sS[drop] = self.dummy
+        sS[br[r] | br[c]] = self.dummy
+        slot = self.slot_own.copy()
         slot[S] = sS
-        weight = np.where(bz[r] ^ bz[c], -1.0, 1.0)
+        weight = np.ones(slot.size)
+        weight[S] = np.where(bz[r] ^ bz[c], -1.0, 1.0)
+        up = np.full(self.nnz + 1, -1, dtype=np.int64)
+        up[self.upper_take] = np.arange(self.upper_take.size)
+        slot_up = up[slot]
+        nb = self.n_bulk
+        take_b = np.nonzero(slot_up[:nb] >= 0)[0]
+        take_s = np.nonzero(slot_up[nb:] >= 0)[0]
         bonded = np.nonzero(bz | br)[0]
-        pos = self.g[bonds.free]
-        return dict(slot=np.concatenate([slot, self.diag_slot[self.g[bonded]]]),
-                    S=S, weight=weight, n_extra=bonded.size, pos=pos)
+        return dict(take_b=take_b, slot_b=slot_up[take_b], w_b=weight[take_b],
+                    take_s=take_s, slot_s=slot_up[nb + take_s], w_s=weight[nb + take_s],
+                    diag=up[self.diag_slot[self.g[bonded]]], pos=self.g[bonds.free])
 
-    def matrix(self, values: np.ndarray, m: dict):
+    def matrix(self, bulk_values: np.ndarray, surface_values: np.ndarray, m: dict):
+        """The march-wide bordered tangent, as its upper triangle."""
         import scipy.sparse as sp
-        v = np.concatenate([values, np.ones(m["n_extra"])])
-        v[m["S"]] *= m["weight"]
-        data = np.bincount(m["slot"], weights=v, minlength=self.nnz + 1)[:self.nnz]
-        M = sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
-        return M, (self.upper_indptr, self.upper_indices, data[self.upper_take])
+        nu = self.upper_take.size
+        data = np.bincount(m["slot_b"], weights=bulk_values[m["take_b"]] * m["w_b"],
+                           minlength=nu)
+        np.add.at(data, m["slot_s"], surface_values[m["take_s"]] * m["w_s"])
+        data[m["diag"]] += 1.0
+        U = sp.csr_matrix((data, self.upper_indices, self.upper_indptr), shape=(self.n, self.n))
+        return SymmetricUpper(U), (self.upper_indptr, self.upper_indices, data)
 
 
 class _Embedded:
@@ -164,9 +175,8 @@ class LinearContext:
         if self._maps is None or self._maps[0] != key:
             self._maps = (key, self._pattern.for_bonds(bonds))
         m = self._maps[1]
-        vals = np.concatenate([hs.bulk.tangent_values(x),
-                               hs.s * hs.surface.local_hessians(x).ravel()])
-        M, upper = self._pattern.matrix(vals, m)
+        M, upper = self._pattern.matrix(hs.bulk.tangent_values(x),
+                                        hs.s * hs.surface.local_hessians(x).ravel(), m)
         return _Embedded(self.solver.factorize(M, "march", upper), m["pos"], self._pattern.n)
 
 

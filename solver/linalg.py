@@ -64,6 +64,23 @@ def _refined_solve(A, solve1, b: np.ndarray, rtol: float, refinements: int) -> n
     return x
 
 
+class SymmetricUpper:
+    """A symmetric sparse matrix held as its upper triangle U (CSR):
+    A x = U x + U^T x - diag(U) x."""
+
+    def __init__(self, U: sp.csr_matrix):
+        self.U = U
+        self.shape = U.shape
+        self._d = U.diagonal()
+
+    def __matmul__(self, x: np.ndarray) -> np.ndarray:
+        d = self._d if x.ndim == 1 else self._d[:, None]
+        return self.U @ x + self.U.T @ x - d * x
+
+    def tocsc(self) -> sp.csc_matrix:
+        return (self.U + sp.triu(self.U, k=1).T).tocsc()
+
+
 class Factorization:
     """SuperLU (the reference back end)."""
 
