@@ -6,7 +6,8 @@ core, with where the time goes.
 
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
-residual, and the top of a cProfile of the run.  Run it with
+residual, and the top of a cProfile of the run; --out also stores a/R, d/R,
+G, Gamma per contact size.  Run it with
 OMP_NUM_THREADS=1 so the figures are one-core figures.
 """
 
@@ -77,6 +78,13 @@ def main() -> None:
         report[label] = {"calls": n, "total_s": round(t, 2),
                          "per_call_ms": round(1e3 * t / n, 2) if n else None}
     print(json.dumps(report, indent=2))
+    # The results themselves, so that a later run (another back end, another
+    # optimisation) can be checked against this one.
+    report["results"] = {
+        "a_over_R": result.a_over_R.tolist(), "d_over_R": result.d_over_R.tolist(),
+        "G": result.G.tolist(), "gamma_energy": result.gamma_energy.tolist(),
+        "gamma_work": result.gamma_work.tolist(),
+    }
     buf = io.StringIO()
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)
     print(buf.getvalue())

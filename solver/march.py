@@ -184,7 +184,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 prev = (loaded, rate, k_load, lu)
                 k += 1
                 continue
-            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu, solve_kw)
+            unloaded = _unload(hs, bonds, loaded, rate, k_load, None, solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             its = carry_its + loaded.iterations + unloaded.iterations
             n_fact = carry_fact + loaded.factorizations + unloaded.factorizations + 1
@@ -197,19 +197,16 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             # Interior samples: predicted by the cubic Hermite interpolant of
             # the unloading path between its ends (path rates from the loaded
             # state's tangent and from the unload's last factorisation), and
-            # solved by chord steps with the factorisation nearest in delta.
+            # solved from a fresh factorisation there: chord steps with the
+            # factorisation of either end contract only 2-3 fold per step,
+            # so each sample needs one anyway.
             rate_un = unloaded.lu.path_rate(hs.n_dofs, hs.n_nodes) \
                 if unloaded.lu is not None else rate
-            near = [lu_ for lu_ in (lu, unloaded.lu) if lu_ is not None]
             for j, dj in enumerate(deltas[1:-1], start=1):
                 w = j / (ns + 1)
                 guess = _hermite_path(w, loaded.delta, unloaded.delta, loaded.x, unloaded.x,
                                       rate, rate_un)
-                lu_j = min(near, key=lambda f: abs(f.delta - dj) if np.isfinite(f.delta)
-                           else np.inf)
-                st = _at_depth(hs, bonds, guess, dj, loaded, lu_j, solve_kw)
-                if st.factorizations and st.lu is not None:
-                    near.append(st.lu)
+                st = _at_depth(hs, bonds, guess, dj, loaded, None, solve_kw)
                 loads.append(st.load)
                 its += st.iterations
                 n_fact += st.factorizations
