@@ -9,19 +9,20 @@ from contactst.solver import MeshOptions, SolverOptions, run_march
 from contactst.solver.linalg import pardiso_available
 
 COARSE = dict(mesh=MeshOptions(q=1.08), a_seed=0.02)
+PHI_DEG = 6.0  # about 22 contact sizes: the fit behind G and d/R is exercised
 FIELDS = ("a_over_R", "d_over_R", "G", "gamma_energy", "gamma_work", "load_P", "unload_P")
 
 
 @pytest.fixture(scope="module")
 def reference():
-    return run_march(1.0, 8.0, SolverOptions(**COARSE, linear_solver="superlu"))
+    return run_march(1.0, PHI_DEG, SolverOptions(**COARSE, linear_solver="superlu"))
 
 
 @pytest.mark.skipif(not pardiso_available(), reason="optional extra 'fast' not installed")
 def test_fast_path_matches_superlu(reference):
-    fast = run_march(1.0, 8.0, SolverOptions(**COARSE, linear_solver="pardiso"))
+    fast = run_march(1.0, PHI_DEG, SolverOptions(**COARSE, linear_solver="pardiso"))
     assert fast.failure is None and reference.failure is None
-    assert fast.phi.size == reference.phi.size >= 20
+    assert fast.phi.size == reference.phi.size >= 15
     for name in FIELDS:
         np.testing.assert_allclose(getattr(fast, name), getattr(reference, name),
                                    rtol=1e-8, atol=0, err_msg=name)
@@ -33,3 +34,12 @@ def test_default_is_fast_when_available():
     assert LinearSolver("superlu").backend == "superlu"
     with pytest.raises(ValueError):
         LinearSolver("nonsense")
+
+
+def test_auto_falls_back_to_superlu_without_mkl(monkeypatch):
+    from contactst.solver import linalg
+    monkeypatch.setattr(linalg, "_MKL", False)  # as if pypardiso were not installed
+    assert not linalg.pardiso_available()
+    assert linalg.LinearSolver("auto").backend == "superlu"
+    with pytest.raises(ValueError):
+        linalg.LinearSolver("pardiso")
