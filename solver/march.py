@@ -184,14 +184,19 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 prev = (loaded, rate, k_load, lu)
                 k += 1
                 continue
-            unloaded = _unload(hs, bonds, loaded, rate, k_load, None, solve_kw)
+            ns = options.unload_samples
+            # The unload starts from a fresh factorisation at its predictor (a
+            # chord step with the loaded state's rarely descends).  Not with
+            # ns = 0: Hermite's rule then takes the unloaded stiffness from
+            # the unload's factorisation, so its Newton path is kept as it was.
+            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu if ns == 0 else None,
+                               solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             its = carry_its + loaded.iterations + unloaded.iterations
             n_fact = carry_fact + loaded.factorizations + unloaded.factorizations + 1
             carry_its = carry_fact = 0
             # Unloading curve at fixed contact, loaded -> unloaded: Hermite's
             # rule on the end slopes, or Simpson's on interior samples.
-            ns = options.unload_samples
             deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
             loads = [loaded.load]
             # Interior samples: predicted by the cubic Hermite interpolant of
