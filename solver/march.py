@@ -24,7 +24,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .contact import BondedSet, gap, polar_angle, sphere_centre
-from .equilibrium import ConvergenceError, State, fixed_contact_tangent, solve_state
+from .equilibrium import (ConvergenceError, LinearContext, State, fixed_contact_tangent,
+                          solve_state)
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
 from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
@@ -47,6 +48,9 @@ class SolverOptions:
                   energy then agree to 5.4e-4 with 3 samples, 5.5e-3 with 1
                   (0: Hermite's rule on end values and slopes, 1% off).
     profile_radius: surface profiles are kept for r <= profile_radius R.
+    linear_solver: 'auto' (MKL PARDISO when the optional extra 'fast' is
+                  installed, else SuperLU), 'pardiso' or 'superlu'.  The
+                  results agree to round-off (tests/test_fast_path.py).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -55,6 +59,7 @@ class SolverOptions:
     xtol: float = 1e-10
     max_newton: int = 25
     profile_radius: float = 4.0
+    linear_solver: str = "auto"
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -124,7 +129,8 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     k = seed.size
     profile_nodes = nodes[Xr <= options.profile_radius]
     n_vertices = hs.mesh.p.shape[1]  # P2 numbering: vertices first, then edges
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton)
+    linear = LinearContext(hs, options.linear_solver)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
 
     rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
                                "pr", "pz", "it", "nf")}
@@ -165,7 +171,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 else:
                     w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
             bonds.bond(node, offset)
-            rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded)
+            rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded, linear)
             if node >= n_vertices:
                 carry_its += loaded.iterations
                 carry_fact += loaded.factorizations + 1
@@ -178,20 +184,34 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 prev = (loaded, rate, k_load, lu)
                 k += 1
                 continue
-            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu, solve_kw)
+            ns = options.unload_samples
+            # The unload starts from a fresh factorisation at its predictor (a
+            # chord step with the loaded state's rarely descends).  Not with
+            # ns = 0: Hermite's rule then takes the unloaded stiffness from
+            # the unload's factorisation, so its Newton path is kept as it was.
+            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu if ns == 0 else None,
+                               solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             its = carry_its + loaded.iterations + unloaded.iterations
             n_fact = carry_fact + loaded.factorizations + unloaded.factorizations + 1
             carry_its = carry_fact = 0
             # Unloading curve at fixed contact, loaded -> unloaded: Hermite's
             # rule on the end slopes, or Simpson's on interior samples.
-            ns = options.unload_samples
             deltas = np.linspace(loaded.delta, unloaded.delta, ns + 2)
             loads = [loaded.load]
+            # Interior samples: predicted by the cubic Hermite interpolant of
+            # the unloading path between its ends (path rates from the loaded
+            # state's tangent and from the unload's last factorisation), and
+            # solved from a fresh factorisation there: chord steps with the
+            # factorisation of either end contract only 2-3 fold per step,
+            # so each sample needs one anyway.
+            rate_un = unloaded.lu.path_rate(hs.n_dofs, hs.n_nodes) \
+                if unloaded.lu is not None else rate
             for j, dj in enumerate(deltas[1:-1], start=1):
                 w = j / (ns + 1)
-                st = _at_depth(hs, bonds, (1 - w) * loaded.x + w * unloaded.x, dj, loaded,
-                               unloaded.lu, solve_kw)
+                guess = _hermite_path(w, loaded.delta, unloaded.delta, loaded.x, unloaded.x,
+                                      rate, rate_un)
+                st = _at_depth(hs, bonds, guess, dj, loaded, None, solve_kw)
                 loads.append(st.load)
                 its += st.iterations
                 n_fact += st.factorizations
@@ -200,7 +220,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 if unloaded.factorizations:
                     k_un = unloaded.lu.stiffness
                 else:
-                    k_un = fixed_contact_tangent(hs, bonds, unloaded)[1]
+                    k_un = fixed_contact_tangent(hs, bonds, unloaded, linear)[1]
                     n_fact += 1
                 w_unload = _hermite(loaded.delta, unloaded.delta, loaded.load, 0.0, k_load, k_un)
             else:
@@ -300,7 +320,7 @@ def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,
             last = err
     state, step = start, None
     for _ in range(max_substeps):
-        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         target = _predicted_touch_depth(hs, state, dxdd, node)
         if step is None:
             step = max(state.delta, 1e-12)
@@ -341,7 +361,7 @@ def _at_depth(hs: HalfSpace, bonds: BondedSet, guess_x: np.ndarray, delta: float
         last = err
     state, step = start, abs(delta - start.delta) / 2
     for _ in range(max_substeps):
-        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state)
+        dxdd, _, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         d_new = delta if abs(delta - state.delta) <= step else \
             state.delta + np.sign(delta - state.delta) * step
         try:
@@ -380,7 +400,7 @@ def _unload(hs: HalfSpace, bonds: BondedSet, loaded: State, rate: np.ndarray, k:
         try:
             state = solve_state(hs, bonds, state.x + (d_new - state.delta) * rate, d_new,
                                 mode="fixed", delta=d_new, lu=lu, **solve_kw)
-            rate, k, lu = fixed_contact_tangent(hs, bonds, state)
+            rate, k, lu = fixed_contact_tangent(hs, bonds, state, solve_kw.get("linear"))
         except ConvergenceError as err:
             last, step = err, step * 0.5
     raise ConvergenceError(f"unloading did not reach P = 0 in {max_substeps} sub-steps "
@@ -395,6 +415,15 @@ def _hermite(d0: float, d1: float, p0: float, p1: float, k0: float, k1: float) -
     """int_{d0}^{d1} P d(delta) from end values and slopes (exact for cubics)."""
     h = d1 - d0
     return 0.5 * h * (p0 + p1) + h * h / 12.0 * (k0 - k1)
+
+
+def _hermite_path(w, d0, d1, x0, x1, r0, r1):
+    """State at fraction w of the way from (d0, x0) to (d1, x1) on the cubic
+    Hermite interpolant with end rates dx/d(delta) r0, r1."""
+    h = d1 - d0
+    h00, h10 = 2 * w**3 - 3 * w**2 + 1, w**3 - 2 * w**2 + w
+    h01, h11 = -2 * w**3 + 3 * w**2, w**3 - w**2
+    return h00 * x0 + h01 * x1 + h * (h10 * r0 + h11 * r1)
 
 
 def _integrate(x: np.ndarray, y: np.ndarray) -> float:
