@@ -38,9 +38,11 @@ def test_jkr_at_s0():
 @pytest.mark.parametrize("s", [50.0, 100.0])
 def test_liquid_limit(s):
     r = march(s)
-    assert r.failure is None
-    sel = (r.d_over_R >= 0.2) & (r.d_over_R <= 1.0)
-    assert sel.sum() > 10
+    assert r.failure is None and r.a_over_R.max() > 0.98  # to the equator
+    # contact sizes are spaced geometrically in a, so d/R >= 0.2 (a/R >= 0.6)
+    # holds only ~9 of them: test every size past the seed instead
+    sel = past_seed(r) & (r.d_over_R <= 1.0)
+    assert sel.sum() > 40
     ws = r.W_over_sigma[sel]
     np.testing.assert_allclose(r.d_over_R[sel], ws, rtol=0.04)
     np.testing.assert_allclose(r.a_over_R[sel], liquid_contact_radius(np.minimum(ws, 2)), rtol=0.04)
