@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Interpolant,
-                          regime, surface_share)
+                          regime, surface_share, v_limits)
 
 FIELDS = ("W", "sigma", "mu", "R")
 FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
@@ -88,7 +88,7 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
         return (f"s = sigma/(mu R) = {s:.4g} is below the table's smallest s = {nearest:g}; "
                 f"the smallest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
                 "(--extrapolate: eqs 12-13)")
-    j = int(np.argmin(np.abs(np.log(g.march_s + 0.01) - np.log(s + 0.01))))
+    j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
     if code == BEYOND_LARGEST:
         what = (f"contact beyond the largest computed at this s (about a/R = "
                 f"{g.march_a_hi[j]:.3g} at the nearest table s = {g.march_s[j]:g})")

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .interpolant import GRID_U, GRID_V, S0, Grid, Interpolant, build_grid
+from .interpolant import GRID_U, GRID_V, KAPPA, Grid, Interpolant, build_grid
 from .table import fingerprint, read_marches
 
-CACHE_VERSION = f"1-{GRID_U}x{GRID_V}-S0={S0:g}"
+CACHE_VERSION = f"2-{GRID_U}x{GRID_V}-kappa={KAPPA:g}"
 
 
 def _code_hash() -> str:

@@ -10,13 +10,17 @@ per cent of the FE in between.  The table's rows are therefore turned into
 which are small (|c| < 0.1) and smooth, and only those are interpolated:
 the closed forms carry the strong variation (d from 1e-4 R to R) exactly.
 
-Coordinates.  u = ln(W/(mu R)), v = ln(s + S0).  Along a march W spans
-seven decades, so u is logarithmic.  s spans 0 to 100; surface tension
-matters once s is comparable to the contact size a/R, and the table's
-smallest contact is a/R = 0.01, so s below S0 = 0.01 is resolved no better
-than s = 0 is: v = ln(s + S0) is finite at sigma = 0 (the s = 0 march is
-the line v = ln S0) and spaces the table's s values evenly (steps of
-0.7-1.1 in v, against 0.17 in u between contact sizes).
+Coordinates.  u = ln(W/(mu R)) and v = ln(s + KAPPA a_0), where a_0 =
+(9 pi W / (8 mu R))^(1/3) is JKR's contact radius for that W (eq 1), known
+from the inputs before any interpolation.  Along a march W spans seven
+decades, so u is logarithmic.  Surface tension matters once s is comparable
+to the contact size a/R (the elastocapillary length sigma/mu against a), so
+s is resolved relative to a_0: v is finite at sigma = 0 (v = ln(KAPPA a_0)),
+and the step from s = 0 to the table's next s is large in v for small
+contacts, where it changes the answer most.  KAPPA = 0.05 sits in the middle
+of a plateau found with the held-out marches: KAPPA from 0.02 to 0.15 gives
+max errors 0.54-0.56% in d and 0.56-0.69% in a; a fixed offset, v = ln(s +
+0.01), gave 1.4% and 2.7% (at s = 0.005, the smallest contacts).
 
 Method.  The rows are scattered in (u, v) (each march is a curve of its own
 contact sizes), so the corrections are interpolated with a thin-plate
@@ -41,15 +45,26 @@ import numpy as np
 
 from contactst.theory import style_contact_radius, style_depth
 
-S0 = 0.01
+KAPPA = 0.05
+S_LIMITS = 0.01  # v of the per-march limits: ln(s + S_LIMITS), one value per march
 GRID_U, GRID_V = 480, 240  # the cached evaluation grid
 
 # Limit codes of evaluate(): where a query left the table.
 INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL = 0, 1, 2, 3, 4
 
 
-def v_of_s(s):
-    return np.log(np.asarray(s, float) + S0)
+def jkr_radius(W_over_muR):
+    return np.cbrt(9 * np.pi / 8 * np.asarray(W_over_muR, float))
+
+
+def v_of(s, W_over_muR):
+    """The second coordinate of the interpolation (module docstring)."""
+    return np.log(np.asarray(s, float) + KAPPA * jkr_radius(W_over_muR))
+
+
+def v_limits(s):
+    """The coordinate in which the per-march limits are interpolated."""
+    return np.log(np.asarray(s, float) + S_LIMITS)
 
 
 def closed_form(W_over_muR, s):
@@ -89,7 +104,7 @@ def build_grid(marches) -> Grid:
 
     if np.unique(marches.s).size < 2:
         raise ValueError("a table needs marches at two s values at least to interpolate in s")
-    u, v = np.log(marches.W_over_muR), v_of_s(marches.s)
+    u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
     c_d, c_a = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.a_over_R)
     rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a]),
                           kernel="thin_plate_spline", degree=1)
@@ -138,7 +153,7 @@ class Interpolant:
     def limits(self, s):
         """ln W/(mu R) range covered at each s (linear in v between marches)."""
         g = self.grid
-        vq, vm = v_of_s(s), v_of_s(g.march_s)
+        vq, vm = v_limits(s), v_limits(g.march_s)
         return np.interp(vq, vm, g.march_u_lo), np.interp(vq, vm, g.march_u_hi)
 
     def evaluate(self, W_over_muR, s, extrapolate: bool = False):
@@ -162,7 +177,7 @@ class Interpolant:
                             np.nan)
         d12 = style_depth(X, s)
         inside = code == INSIDE
-        v = v_of_s(s)
+        v = v_of(s, X)
         c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
         c_a = np.where(inside, self._bilinear(self.grid.c_a, u, v), 0.0)
         d = d12 * np.exp(c_d)

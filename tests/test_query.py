@@ -158,8 +158,8 @@ def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
     import io
 
     csv_in = ("R,E,W,sigma\n"
-              "1e-5,3e3,0.05,0.04\n"
-              "2e-5,85e3,0.05,0.04\n"
+              "1e-5,3e3,0.03,0.04\n"
+              "2e-5,85e3,0.02,0.04\n"
               "3e-5,abc,0.05,0.04\n"
               "1e-5,3e3,0.05,-0.04\n"
               "1e-5,3e3,0.05,0,extra\n")
@@ -174,7 +174,7 @@ def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
     assert "5 cells, the header 4" in body[4]["error"]
     for b in body[2:]:
         assert b["d"] == "" and b["a"] == ""
-    single = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-E", "85e3", "-R", "2e-5", "--json"])
+    single = runner.invoke(app, ["query", "-W", "0.02", "--sigma", "0.04", "-E", "85e3", "-R", "2e-5", "--json"])
     assert float(body[1]["d"]) == pytest.approx(json.loads(single.output)["d"], rel=1e-7)
     # JSON lines to a file
     src = tmp_path / "in.csv"
