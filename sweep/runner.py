@@ -81,6 +81,7 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
 def _run_locked(spec, path, jobs, backend, scheduler, overwrite, on_start, on_record):
     import joblib
 
+    provenance.software()  # the commit and versions as the run starts, not as it ends
     done = store.open_for_sweep(path, spec, overwrite=overwrite)
     todo = pending_jobs(spec, done)
     total = len(spec.jobs())
