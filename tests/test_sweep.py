@@ -54,10 +54,16 @@ def march_content(path: Path) -> dict:
 
 
 def assert_same_content(a: Path, b: Path) -> None:
+    """Equal to solver tolerance.  Not bitwise: PARDISO's rounding depends on
+    the number of threads a worker has, and the fit residuals (G_noise,
+    d_noise ~ 1e-5 of the values they fit) are differences that magnify it to
+    ~1e-8; so 1e-7 relative, or 1e-9 of a dataset's largest entry."""
     ca, cb = march_content(a), march_content(b)
     assert sorted(ca) == sorted(cb)
     for name in ca:
-        np.testing.assert_allclose(cb[name], ca[name], rtol=1e-9, atol=0, err_msg=name)
+        ref = ca[name]
+        scale = np.max(np.abs(ref[np.isfinite(ref)])) if np.any(np.isfinite(ref)) else 0.0
+        np.testing.assert_allclose(cb[name], ref, rtol=1e-7, atol=1e-9 * scale, err_msg=name)
 
 
 # --- layout ---------------------------------------------------------------------
