@@ -12,7 +12,7 @@ import typer
 from .app import app
 
 COLUMNS = ("d", "a", "d_over_R", "a_over_R", "W_over_muR", "W_over_sigma", "s", "regime",
-           "source", "error")
+           "surface_share", "source", "error")
 HEADER_ALIASES = {
     "W": ("w", "w_ad", "work_of_adhesion"),
     "sigma": ("sigma", "surface_tension", "gamma"),
@@ -255,7 +255,8 @@ def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
         lines += [
             f"depth           d = {row['d']:.4g} m   (d/R = {row['d_over_R']:.4g})",
             f"contact radius  a = {row['a']:.4g} m   (a/R = {row['a_over_R']:.4g})",
-            f"regime: {row['regime']}",
+            f"regime: {row['regime']} (surface tension takes {100 * row['surface_share']:.0f}% "
+            "of the adhesion energy, sigma d/(W R))",
             f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",
         ]
     if "theory" in row:
