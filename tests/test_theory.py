@@ -60,3 +60,16 @@ def test_eq12_vectorised_roots_satisfy_the_equation():
     # one point against an independent root finder
     f = lambda x: 16 / np.sqrt(3) * x ** 1.5 + 2 * np.pi * 3.0 * x - 2 * np.pi * 0.5
     assert style_depth(0.5, 3.0) == pytest.approx(brentq(f, 0, 1, xtol=1e-15), rel=1e-12)
+
+
+def test_tabor_parameter_by_hand():
+    from contactst.theory import tabor_parameter
+
+    # Style et al.'s beads: R = 10 um, W = 71 mN/m, E = 3 kPa, z0 = 0.5 nm;
+    # E* = 4 kPa: (1e-5 * 0.071^2 / (4e3^2 * 1.25e-28))^(1/3) = 1.36e4, the
+    # "order of 10^4" of the paper
+    mu_t = tabor_parameter(10e-6, 0.071, 3e3, 0.5e-9)
+    assert mu_t == pytest.approx((1e-5 * 0.071 ** 2 / (4e3 ** 2 * 0.5e-9 ** 3)) ** (1 / 3), rel=1e-12)
+    assert 1e4 < mu_t < 2e4
+    with pytest.raises(ValueError):
+        tabor_parameter(-1, 0.07, 3e3, 0.5e-9)

@@ -6,8 +6,10 @@ lengths over R.
 
 from .closed_forms import (jkr_contact_radius, jkr_depth, jkr_depth_from_w, jkr_work,
                            jkr_sphere_depth, jkr_sphere_work,
-                           liquid_contact_radius, liquid_depth, style_depth, style_contact_radius)
+                           liquid_contact_radius, liquid_depth, style_depth, style_contact_radius,
+                           tabor_parameter)
 
 __all__ = ["jkr_contact_radius", "jkr_depth", "jkr_depth_from_w", "jkr_work",
            "jkr_sphere_depth", "jkr_sphere_work",
-           "liquid_contact_radius", "liquid_depth", "style_depth", "style_contact_radius"]
+           "liquid_contact_radius", "liquid_depth", "style_depth", "style_contact_radius",
+           "tabor_parameter"]

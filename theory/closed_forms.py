@@ -98,3 +98,15 @@ def jkr_sphere_depth(a):
     d = (a/2) ln((1 + a)/(1 - a)) - P_H/(2 a E*)."""
     a = np.asarray(a, float)
     return 0.5 * a * np.log((1 + a) / (1 - a)) - _sphere_hertz_load(a) / (2 * a)
+
+
+def tabor_parameter(R, W, E, z0, nu=0.5):
+    """Tabor parameter mu_T = (R W^2 / (E*^2 z0^3))^(1/3), E* = E/(1 - nu^2)
+    (E* = 4 mu for an incompressible solid), z0 the range of the surface
+    forces.  SI inputs (m, N/m, Pa, m); dimensionless.  mu_T >> 1: JKR-type
+    energy balance (as in this model); mu_T << 1: DMT."""
+    R, W, E, z0 = (np.asarray(x, float) for x in (R, W, E, z0))
+    if np.any(R <= 0) or np.any(W < 0) or np.any(E <= 0) or np.any(z0 <= 0) or not 0 <= nu < 1:
+        raise ValueError("need R, E, z0 > 0, W >= 0 and 0 <= nu < 1")
+    E_star = E / (1 - nu ** 2)
+    return np.cbrt(R * W ** 2 / (E_star ** 2 * z0 ** 3))
