@@ -66,10 +66,10 @@ def test_tabor_parameter_by_hand():
     from contactst.theory import tabor_parameter
 
     # Style et al.'s beads: R = 10 um, W = 71 mN/m, E = 3 kPa, z0 = 0.5 nm;
-    # E* = 4 kPa: (1e-5 * 0.071^2 / (4e3^2 * 1.25e-28))^(1/3) = 1.36e4, the
+    # E* = 4 kPa: (1e-5 * 0.071^2 / (4e3^2 * 1.25e-28))^(1/3) = 2.93e4, the
     # "order of 10^4" of the paper
     mu_t = tabor_parameter(10e-6, 0.071, 3e3, 0.5e-9)
     assert mu_t == pytest.approx((1e-5 * 0.071 ** 2 / (4e3 ** 2 * 0.5e-9 ** 3)) ** (1 / 3), rel=1e-12)
-    assert 1e4 < mu_t < 2e4
+    assert 1e4 < mu_t < 1e5
     with pytest.raises(ValueError):
         tabor_parameter(-1, 0.07, 3e3, 0.5e-9)
