@@ -13,7 +13,7 @@ TABLE_WORK := data/.contactst-table.work.h5
 TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
 FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png)
 
-.PHONY: install test slow bench bench-sweep bench-query table figures
+.PHONY: install test slow bench bench-sweep bench-query table table-check figures
 
 install:
 	$(PYTHON) -m pip install -e '.[test,plot]'
@@ -43,6 +43,16 @@ $(TABLE): $(TABLE_SOURCES)
 	OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset published -o $(TABLE_WORK) --jobs $(JOBS); \
 	rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
 	mv $(TABLE_WORK) $@ && echo "make table: $$(( $$(date +%s) - t0 )) s wall"
+
+# Recompute the published table from scratch (resumable side file) and
+# compare it with the shipped one, march by march, to solver tolerance.
+TABLE_CHECK := data/.contactst-table.check.h5
+table-check:
+	@t0=$$(date +%s); \
+	OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset published -o $(TABLE_CHECK) --jobs $(JOBS) --quiet; \
+	rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
+	echo "make table-check: sweep $$(( $$(date +%s) - t0 )) s wall"; \
+	$(PYTHON) benchmarks/compare_tables.py $(TABLE) $(TABLE_CHECK)
 
 $(TABLE_CSV): $(TABLE)
 	$(CONTACTST) export $< -o $@
