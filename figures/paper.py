@@ -44,35 +44,36 @@ def _table_s(table: Path) -> np.ndarray:
         return np.array(sorted(float(g.attrs["s"]) for g in f["marches"].values() if "G" in g))
 
 
-def fig3a(table: Path):
-    """s = 0: d/R and a/R against W/(mu R), with JKR."""
+def _against_limit(x, m, x_theory, d_theory, a_theory, limit: str, xlabel: str, title: str,
+                   log: bool):
+    """FE d/R and a/R against x, with a limit theory's curves."""
     plt = _plt()
-    m = _march(table, 0.0)
-    w = np.geomspace(m["W_over_muR"].min(), m["W_over_muR"].max() * 2, 200)
     fig, ax = plt.subplots(figsize=(5, 4))
-    ax.loglog(m["W_over_muR"], m["d_over_R"], "o", ms=3, label="FE d/R")
-    ax.loglog(m["W_over_muR"], m["a_over_R"], "s", ms=3, label="FE a/R")
-    ax.loglog(w, jkr_depth_from_w(w), "k-", lw=1, label="JKR d/R")
-    ax.loglog(w, jkr_contact_radius(w), "k--", lw=1, label="JKR a/R")
-    ax.set(xlabel="W/(μR)", ylabel="d/R, a/R", title=f"Fig 3a: s = {m['s']:g}")
+    plot = ax.loglog if log else ax.plot
+    plot(x, m["d_over_R"], "o", ms=3, label="FE d/R")
+    plot(x, m["a_over_R"], "s", ms=3, label="FE a/R")
+    plot(x_theory, d_theory, "k-", lw=1, label=f"{limit} d/R")
+    plot(x_theory, a_theory, "k--", lw=1, label=f"{limit} a/R")
+    ax.set(xlabel=xlabel, ylabel="d/R, a/R", title=title)
     ax.legend(fontsize=8)
     return fig
+
+
+def fig3a(table: Path):
+    """s = 0: d/R and a/R against W/(mu R), with JKR."""
+    m = _march(table, 0.0)
+    w = np.geomspace(m["W_over_muR"].min(), m["W_over_muR"].max() * 2, 200)
+    return _against_limit(m["W_over_muR"], m, w, jkr_depth_from_w(w), jkr_contact_radius(w),
+                          "JKR", "W/(μR)", f"Fig 3a: s = {m['s']:g}", log=True)
 
 
 def fig3b(table: Path, s: float = 50.0):
     """Large s: d/R and a/R against W/sigma, with the liquid limit."""
-    plt = _plt()
     m = _march(table, s)
     Y = m["W_over_muR"] / m["s"]
     y = np.linspace(0, min(Y.max() * 1.05, 2.0), 200)
-    fig, ax = plt.subplots(figsize=(5, 4))
-    ax.plot(Y, m["d_over_R"], "o", ms=3, label="FE d/R")
-    ax.plot(Y, m["a_over_R"], "s", ms=3, label="FE a/R")
-    ax.plot(y, y, "k-", lw=1, label="liquid d/R = W/σ")
-    ax.plot(y, liquid_contact_radius(y), "k--", lw=1, label="liquid a/R")
-    ax.set(xlabel="W/σ", ylabel="d/R, a/R", title=f"Fig 3b: s = {m['s']:g}")
-    ax.legend(fontsize=8)
-    return fig
+    return _against_limit(Y, m, y, y, liquid_contact_radius(y), "liquid", "W/σ",
+                          f"Fig 3b: s = {m['s']:g}", log=False)
 
 
 def fig4a(table: Path, s_max: float = 50.0):
