@@ -15,8 +15,8 @@ def sweep(
                                 help="The sweep file (HDF5). An existing file of the same sweep "
                                      "is resumed: only missing grid points are computed."),
     preset: str = typer.Option("published", "--preset",
-                               help="Grid and mesh: 'quick' (4 s values, coarse mesh, a/R <= 0.5, "
-                                    "~1 min on 2 cores) or 'published' (the shipped table's grid, "
+                               help="Grid and mesh: 'quick' (5 s values, coarse mesh, a/R <= 0.5, "
+                                    "~10 s on 2 cores) or 'published' (the shipped table's grid, "
                                     "converged mesh)."),
     s_values: list[str] = typer.Option(None, "--s",
                                        help="s = sigma/(mu R) values instead of the preset's: "

@@ -142,7 +142,7 @@ PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 3.0, 15.0, 70.0)  # one between each pa
 def preset(name: str) -> SweepSpec:
     """The named grids.
 
-    quick:      four s values to a/R = 0.5 on a coarse mesh (q = 1.15:
+    quick:      five s values to a/R = 0.5 on a coarse mesh (q = 1.15:
                 about 23 contact sizes per march; at s = 0 W is 2.1% above
                 JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
                 the converged mesh), to try the tool and for CI;
@@ -150,7 +150,7 @@ def preset(name: str) -> SweepSpec:
                 mesh (q = 1.06: about 80 contact sizes per march).
     """
     if name == "quick":
-        return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0), a_max=0.5,
+        return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0, 100.0), a_max=0.5,
                          solver=SolverOptions(mesh=MeshOptions(q=1.15), a_seed=0.02))
     if name == "published":
         return SweepSpec(s_values=PUBLISHED_S, a_max=1.0, solver=SolverOptions(),
