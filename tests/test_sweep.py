@@ -133,7 +133,11 @@ def _n_stored(path: Path) -> int:
 
 def _run_until_stored(path: Path, n: int, sig: int) -> int:
     """Start a real sweep process, send it `sig` once n points are stored."""
-    proc = subprocess.Popen(_sweep_cmd(path), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # A shell without job control starts background commands with SIGINT
+    # ignored, and Python then keeps it ignored: give the child the default
+    # disposition back, so that it raises KeyboardInterrupt as under Ctrl-C.
+    proc = subprocess.Popen(_sweep_cmd(path), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while _n_stored(path) < n and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
