@@ -108,11 +108,12 @@ FIELD_OPTS = {"W": "-W", "sigma": "--sigma", "mu": "--mu", "R": "-R"}
 GOOD = {"W": "0.05", "sigma": "0.04", "mu": "3e4", "R": "1e-5"}
 
 
-@pytest.mark.parametrize("field", list(FIELD_OPTS))
-@pytest.mark.parametrize("value", ["nan", "-1", "0", "abc", "inf"])
+BAD_INPUTS = [(f, v) for f in FIELD_OPTS for v in ("nan", "-1", "0", "abc", "inf")
+              if (f, v) != ("sigma", "0")]  # sigma = 0 is valid
+
+
+@pytest.mark.parametrize("field, value", BAD_INPUTS)
 def test_bad_input_names_the_field(field, value):
-    if field == "sigma" and value == "0":
-        pytest.skip("sigma = 0 is valid")
     args = ["query"]
     for f, opt in FIELD_OPTS.items():
         args += [opt, value if f == field else GOOD[f]]
