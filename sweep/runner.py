@@ -71,8 +71,6 @@ def run_sweep(spec: SweepSpec, path: Path, *, jobs: int = -1, backend: str = "lo
     "dask" (the Dask cluster at `scheduler`).  on_start(n_pending, n_total)
     and on_record(record) are the caller's progress hooks.  Ctrl-C stops the
     sweep with every finished point stored; the summary says so."""
-    import joblib
-
     path = Path(path)
     with store.SweepLock(path):
         return _run_locked(spec, path, jobs, backend, scheduler, overwrite, on_start, on_record)
@@ -93,17 +91,19 @@ def _run_locked(spec, path, jobs, backend, scheduler, overwrite, on_start, on_re
         return summary
     spec_json = spec.to_json()
     tasks = (joblib.delayed(run_point)(job.point, spec_json, job.role) for job in todo)
-    client = None
+    # Set-up errors (no scheduler there, a wrong backend) are the caller's to
+    # report; only what fails once marches run counts as a dead worker below.
+    if backend == "dask":
+        client = _dask_client(scheduler)
+        config = joblib.parallel_config(backend="dask")
+        n_jobs = -1
+    elif backend == "loky":
+        client = None
+        config = joblib.parallel_config(backend="loky")
+        n_jobs = jobs
+    else:
+        raise ValueError(f"unknown backend {backend!r}; choose 'loky' or 'dask'")
     try:
-        if backend == "dask":
-            client = _dask_client(scheduler)
-            config = joblib.parallel_config(backend="dask")
-            n_jobs = -1
-        elif backend == "loky":
-            config = joblib.parallel_config(backend="loky")
-            n_jobs = jobs
-        else:
-            raise ValueError(f"unknown backend {backend!r}; choose 'loky' or 'dask'")
         with config:
             results = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(tasks)
             for record in results:

@@ -337,3 +337,11 @@ def test_a_second_sweep_on_the_same_file_is_refused(tmp_path):
         with pytest.raises(StoreError, match="another sweep is writing"):
             run_sweep(tiny_spec(), path, jobs=1)
     assert not path.exists()
+
+
+def test_unreachable_dask_scheduler_is_a_clean_error(tmp_path):
+    pytest.importorskip("distributed")
+    result = CliRunner().invoke(app, ["sweep", "-o", str(tmp_path / "d.h5"), "--quiet", *TINY_ARGS,
+                                      "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9"])
+    assert result.exit_code == 2, result.output
+    assert "cannot reach the Dask scheduler" in result.output
