@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
@@ -145,7 +146,7 @@ def _read_batch(source: str):
         fh = sys.stdin if source == "-" else open(source, newline="")
     except OSError as err:
         raise ValueError(f"cannot read the batch file {source}: {err.strerror}") from None
-    with fh if source != "-" else _nullcontext(fh):
+    with fh if source != "-" else contextlib.nullcontext(fh):
         reader = csv.reader(fh)
         header = next(reader, [])
         names = _map_header(header)
@@ -192,17 +193,6 @@ def _map_header(header: list[str]) -> dict:
     if "mu" in found and "E" in found:
         raise ValueError("the batch header names both mu and E: keep one")
     return found
-
-
-class _nullcontext:
-    def __init__(self, obj):
-        self.obj = obj
-
-    def __enter__(self):
-        return self.obj
-
-    def __exit__(self, *exc):
-        return False
 
 
 def _columns(res: dict) -> dict:
@@ -273,21 +263,3 @@ def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
                     parts.append(f"{label} = {v:.4g}")
             lines.append(f"  {name:10s} " + ", ".join(parts))
     return "\n".join(lines)
-
-
-@app.command()
-def figures(
-    table: Path = typer.Option(None, "--table", help="Sweep file (default: the shipped table)."),
-    out_dir: Path = typer.Option(Path("docs/figures"), "--out", help="Directory for the PNGs."),
-) -> None:
-    """The paper's figures (3a, 3b, 4a, 4b-d, 6) and a regime map as PNGs, with
-    the closed-form theories overlaid (needs pip install 'contactst[plot]')."""
-    from contactst.query.table import shipped_table
-
-    try:
-        from contactst.figures.paper import make_all
-    except ImportError as err:
-        typer.echo(f"error: {err}; install the plot extra: pip install 'contactst[plot]'", err=True)
-        raise typer.Exit(2)
-    for path in make_all(table or shipped_table(), out_dir):
-        typer.echo(f"wrote {path}")

@@ -67,12 +67,6 @@ def v_limits(s):
     return np.log(np.asarray(s, float) + S_LIMITS)
 
 
-def closed_form(W_over_muR, s):
-    """Eqs (12) and (13): (d/R, a/R), the base the corrections multiply."""
-    d = style_depth(W_over_muR, s)
-    return d, style_contact_radius(d, s)
-
-
 @dataclass
 class Grid:
     """What the cache holds: the corrections on a regular (u, v) grid and the

@@ -56,6 +56,9 @@ def read_marches(path: Path, group: str = "marches") -> Marches:
     with f:
         if f.attrs.get("format") != "contactst-sweep":
             raise ValueError(f"{path} is not a contactst sweep file")
+        # groups in grid order: their names start with the grid index (as
+        # sweep.grid.label_index reads them; not imported, because
+        # contactst.sweep pulls in the solver and a query must start fast)
         for _, g in sorted(f.get(group, {}).items(), key=lambda kv: int(kv[0].split("_", 1)[0])):
             if "G" not in g:
                 continue  # a failed march: no rows

@@ -1,0 +1,27 @@
+"""`contactst figures`: the paper's figures from a sweep table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .app import app
+
+
+@app.command()
+def figures(
+    table: Path = typer.Option(None, "--table", help="Sweep file (default: the shipped table)."),
+    out_dir: Path = typer.Option(Path("docs/figures"), "--out", help="Directory for the PNGs."),
+) -> None:
+    """The paper's figures (3a, 3b, 4a, 4b-d, 6) and a regime map as PNGs, with
+    the closed-form theories overlaid (needs pip install 'contactst[plot]')."""
+    from contactst.query.table import shipped_table
+
+    try:
+        from contactst.figures.paper import make_all
+    except ImportError as err:
+        typer.echo(f"error: {err}; install the plot extra: pip install 'contactst[plot]'", err=True)
+        raise typer.Exit(2)
+    for path in make_all(table or shipped_table(), out_dir):
+        typer.echo(f"wrote {path}")
