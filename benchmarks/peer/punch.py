@@ -19,7 +19,7 @@ The problem (both codes, the same mesh, the same quadrature, the same Newton)
   smallest at r = a_p); the z lines are graded geometrically towards the top
   surface z = 0 (n cells, same ratio, the smallest at z = 0).  n = 50 gives
   2 n^2 = 5,000 triangles, 2,601 vertices, 10,201 P2 nodes and
-  2 x 10,201 + 2,601 = 23,003 unknowns in all (22,650 after the Dirichlet
+  2 x 10,201 + 2,601 = 23,003 unknowns in all (22,600 after the 403 Dirichlet
   dofs are removed).  (The issue says "graded 30 x 30" and "~23k unknowns";
   30 x 30 cells give only 8,403 unknowns, so the cell count is chosen for the
   unknowns: `--n 30` runs the 30 x 30 mesh.)
@@ -42,9 +42,10 @@ The problem (both codes, the same mesh, the same quadrature, the same Newton)
   tension.  The Dirichlet dofs are condensed out in both codes.
 - Quadrature: the 6-point, degree-4 Dunavant rule that contactst's Bulk uses
   (scikit-fem intorder 4), passed to NGSolve as its integration rule, so the
-  two codes assemble the same discrete equations (NGSolve's own default
-  rule for this integrand differs only by the quadrature error;
-  `--ngsolve-default-rule` shows by how much).
+  two codes assemble the same discrete equations.  (NGSolve's default
+  rule for this form turns out to be the same 6 points: with
+  `--ngsolve-default-rule` the forces agree to 5e-15 as well; a 12-point
+  degree-6 rule moves the force by 3e-7 relative.)
 - Newton, identical in both: from the reference state; the first step carries
   the whole Dirichlet increment (K_ff du_f = -(R_f + K_fd du_d)), so no
   element is distorted before the first solve; a full Newton step every
@@ -52,12 +53,12 @@ The problem (both codes, the same mesh, the same quadrature, the same Newton)
   no line search); stop after the step whose Newton decrement |R_f . du_f|
   (basis-independent, so the same criterion for contactst's nodal P2 basis
   and NGSolve's hierarchical one) is below 1e-24 (`--tol`; the first step's
-  decrement is about 1e-3).
+  decrement is of order 1, the one before the last ~1e-17).
 - Punch force: P = -(sum of the residual's u_z components at the punch dofs)
   = the reaction, i.e. the force the punch applies (positive in
-  compression), in units of mu a^2 with the 2 pi of the measure included.  Both
-  codes must give the same P to ~1e-6 relative: that is the check that they
-  solve the same problem.
+  compression), in units of mu L^2 (L = 1, the block's height), the 2 pi
+  of the measure included.  Both codes must give the same P to ~1e-6
+  relative: that is the check that they solve the same problem.
 
 What is timed (seconds, wall clock, `--repeat` repetitions, median; contactst
 and NGSolve interleaved in the same loop so that both see the same load on
@@ -68,7 +69,9 @@ Apply), numeric factorisation (contactst: linalg.LinearSolver.factorize with
 the symbolic analysis reused; NGSolve: the pardiso inverse's Update(), which
 also reuses its analysis), solve (contactst: the factorisation's solve with
 the residual check and refinement of linalg; NGSolve: inverse * vector), and
-whole Newton solves from the reference state (total, and per iteration).
+whole Newton solves from the reference state (total and per iteration,
+the median of the runs; the best run's per-iteration time is printed too,
+as the figure least disturbed by the other core's load).
 The pieces are timed at the converged state.  The one-off set-up (element
 data, sparsity patterns, the symbolic analysis) is reported but not in the
 Newton times, for either code.
@@ -493,6 +496,7 @@ def main() -> None:
         row = {k: median(v) for k, v in pieces[c.name].items()}
         row["newton_total"] = median([r["newton_s"] for r in runs])
         row["newton_iteration"] = row["newton_total"] / it
+        row["newton_iteration_best"] = min(r["newton_s"] for r in runs) / it
         row["newton_iterations"] = it
         row["newton_total_all_s"] = [r["newton_s"] for r in runs]
         row["pieces_all_s"] = pieces[c.name]
@@ -505,7 +509,7 @@ def main() -> None:
 
     C, N = results["contactst"], results["NGSolve"]
     ratio = {k: C[k] / N[k] for k in ("tangent", "residual", "factorisation", "solve",
-                                       "newton_iteration", "newton_total")}
+                                       "newton_iteration", "newton_total", "newton_iteration_best")}
     force_rel = abs(C["punch_force"] - N["punch_force"]) / abs(N["punch_force"])
 
     def fmt(v):
@@ -521,7 +525,8 @@ def main() -> None:
     for k, label in (("tangent", "tangent assembly [s]"), ("residual", "residual [s]"),
                      ("factorisation", "numeric factorisation [s]"), ("solve", "solve [s]"),
                      ("newton_iteration", "per Newton iteration [s]"),
-                     ("newton_total", "Newton total [s]")):
+                     ("newton_total", "Newton total [s]"),
+                     ("newton_iteration_best", "per Newton iteration, best of the runs [s]")):
         rows.append((label, fmt(C[k]), fmt(N[k]), f"{ratio[k]:.2f}"))
     rows.append(("Newton iterations", str(C["newton_iterations"]), str(N["newton_iterations"]), ""))
     rows.append(("punch force P / mu", f"{C['punch_force']:.12f}", f"{N['punch_force']:.12f}",
