@@ -448,7 +448,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--tol", type=float, default=TOL)
     ap.add_argument("--ngsolve-inverse", default="pardiso",
-                    help="pardiso (default), umfpack or sparsecholesky")
+                    help="pardiso (default), sparsecholesky, or umfpack (which fails on the "
+                         "symmetric storage: use it with --ngsolve-matrix unsymmetric)")
     ap.add_argument("--ngsolve-compile", default="real", choices=("real", "tree", "none"),
                     help="the energy's CoefficientFunction: compiled to C++ (default), "
                          "flattened, or as written")
