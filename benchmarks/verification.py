@@ -3,6 +3,7 @@ README quotes.
 
     python benchmarks/verification.py --s 0 1 10 50 100 [--q 1.03] [--phi-max 90]
     python benchmarks/verification.py --s 0 --q 1.06 1.03 --at 0.1 0.2 0.3 0.5   # mesh study
+    python benchmarks/verification.py --s 0 --q-outer 1.12 1.17 --phi-max 50   # s = 0 to a/R 0.75
 
 For every march: W/(mu R) against JKR and d/R against JKR's d(W) at chosen a/R
 (s = 0), d/R against the liquid limit W/sigma and against Style's eq (12), and
@@ -13,6 +14,7 @@ interpolated (cubic, in ln A) between the march's contact sizes.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 
 import numpy as np
@@ -66,6 +68,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--s", type=float, nargs="+", default=[0.0, 1.0, 10.0, 50.0, 100.0])
     ap.add_argument("--q", type=float, nargs="+", default=[MeshOptions().q])
+    ap.add_argument("--q-outer", type=float, nargs="+", default=[None],
+                    help="graded meshes: ring ratio rising from q to this by r = 0.9 R")
+    ap.add_argument("--growth", default=SolverOptions().growth, help="'loading' or 'rolling'")
     ap.add_argument("--domain-radius", type=float, nargs="+", default=[None])
     ap.add_argument("--a-seed", type=float, nargs="+", default=[SolverOptions().a_seed])
     ap.add_argument("--phi-max", type=float, default=90.0)
@@ -73,16 +78,16 @@ def main() -> None:
     ap.add_argument("--out", default=None, help="append JSON lines here")
     args = ap.parse_args()
     for s in args.s:
-        for q in args.q:
-            for L in args.domain_radius:
-                for seed in args.a_seed:
-                    opts = SolverOptions(mesh=MeshOptions(q=q, domain_radius=L), a_seed=seed)
-                    rep = report(run_march(s, args.phi_max, opts), args.at)
-                    rep["a_seed"] = seed
-                    print(json.dumps(rep, default=_plain), flush=True)
-                    if args.out:
-                        with open(args.out, "a") as fh:
-                            fh.write(json.dumps(rep, default=_plain) + "\n")
+        for q, qo, L, seed in itertools.product(args.q, args.q_outer, args.domain_radius,
+                                                args.a_seed):
+            opts = SolverOptions(mesh=MeshOptions(q=q, q_outer=qo, domain_radius=L),
+                                 a_seed=seed, growth=args.growth)
+            rep = report(run_march(s, args.phi_max, opts), args.at)
+            rep["a_seed"], rep["q_outer"], rep["growth"] = seed, qo, args.growth
+            print(json.dumps(rep, default=_plain), flush=True)
+            if args.out:
+                with open(args.out, "a") as fh:
+                    fh.write(json.dumps(rep, default=_plain) + "\n")
 
 
 if __name__ == "__main__":

@@ -31,6 +31,8 @@ from .mesh import MeshOptions
 from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
+MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
+GROWTH = ("loading", "rolling")
 
 
 @dataclass(frozen=True)
@@ -51,6 +53,12 @@ class SolverOptions:
     linear_solver: 'auto' (MKL PARDISO when the optional extra 'fast' is
                   installed, else SuperLU), 'pardiso' or 'superlu'.  The
                   results agree to round-off (tests/test_fast_path.py).
+    growth:       how the contact grows.  'loading' (the paper's): the sphere
+                  is pushed in until the next node touches, and unloaded at
+                  every contact size; it cannot pass the equator.  'rolling'
+                  (solver/rolling.py): at zero load, each next node rolled
+                  onto the sphere about the contact line; it reaches past the
+                  equator and agrees with 'loading' to the mesh error below it.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -60,6 +68,7 @@ class SolverOptions:
     max_newton: int = 25
     profile_radius: float = 4.0
     linear_solver: str = "auto"
+    growth: str = "loading"
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -103,22 +112,29 @@ class MarchResult:
             return self.G / self.s if self.s > 0 else np.full_like(self.G, np.inf)
 
 
-def validate(s: float, phi_max_deg: float) -> None:
+def validate(s: float, phi_max_deg: float, growth: str = "loading") -> None:
+    if growth not in GROWTH:
+        raise ValueError(f"growth must be one of {GROWTH}, got {growth!r}")
     if not np.isfinite(s) or s < 0:
         raise ValueError(f"s = sigma/(mu R) must be a finite number >= 0, got {s}")
     if s > 1e3:
         raise ValueError(f"s = {s} is beyond the supported range [0, 1000]")
-    if not np.isfinite(phi_max_deg) or not 0 < phi_max_deg <= MAX_PHI_DEG:
-        raise ValueError(f"largest contact angle phi must be in (0, {MAX_PHI_DEG}] degrees "
-                         f"(a/R <= 1), got {phi_max_deg}")
+    top = MAX_PHI_DEG if growth == "loading" else MAX_PHI_ROLLING_DEG
+    if not np.isfinite(phi_max_deg) or not 0 < phi_max_deg <= top:
+        hint = " (a/R <= 1; growth 'rolling' reaches past the equator)" if growth == "loading" else ""
+        raise ValueError(f"largest contact angle phi must be in (0, {top:g}] degrees{hint}, "
+                         f"got {phi_max_deg}")
 
 
 def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
               options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact from the seed to the contact angle phi_max_deg."""
-    validate(s, phi_max_deg)
+    validate(s, phi_max_deg, options.growth)
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")
+    if options.growth == "rolling":
+        from .rolling import run_rolling_march
+        return run_rolling_march(s, phi_max_deg, options, progress)
     t_start = time.perf_counter()
     hs = HalfSpace(s, options.mesh)
     bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
@@ -250,6 +266,12 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             progress(np.degrees(phi), phi_max_deg)
         k += 1
 
+    return finish(hs, s, options, rec, failure, t_start)
+
+
+def finish(hs: HalfSpace, s: float, options: SolverOptions, rec: dict, failure: str | None,
+           t_start: float) -> MarchResult:
+    """The march's records as a MarchResult, with G and the fitted depth."""
     n = len(rec["phi"])
     if n == 0:
         raise ConvergenceError(failure or "the first contact step did not converge")

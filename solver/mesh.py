@@ -37,6 +37,14 @@ class MeshOptions:
               far boundary sits well beyond the elastocapillary length s R.
     q_far:    largest ratio of ring radii in the far field.
     angle_growth: ratio of consecutive angular divisions, surface to axis.
+    q_outer:  None (the default): the ratio is q throughout the fine zone.
+              Else the ratio rises smoothly (a smooth step in ln r) from q
+              at r = grade_start to q_outer at r = grade_end.  Why: at
+              s = 0 the strain in the cell at the contact edge grows like
+              K/sqrt(h) ~ a^(3/2)/sqrt((q - 1) a), and that cell's inversion
+              ends the march (at a/R = 0.59 for q = 1.06); larger cells
+              where the contact is large reach further, and a smooth
+              change of q keeps G smooth.
     """
 
     q: float = 1.06
@@ -45,6 +53,9 @@ class MeshOptions:
     domain_radius: float | None = None
     q_far: float = 1.3
     angle_growth: float = 1.25
+    q_outer: float | None = None
+    grade_start: float = 0.35
+    grade_end: float = 0.9
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -62,9 +73,19 @@ def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
         raise ValueError(f"mesh ratio q must be > 1, got {opts.q}")
     if not 0 < opts.r_inner < opts.r_fine < L:
         raise ValueError("need 0 < r_inner < r_fine < domain radius")
-    n_fine = int(np.ceil(np.log(opts.r_fine / opts.r_inner) / np.log(opts.q)))
-    rho = list(opts.r_inner * opts.q ** np.arange(n_fine + 1))
-    ratio = opts.q
+    if opts.q_outer is None:
+        n_fine = int(np.ceil(np.log(opts.r_fine / opts.r_inner) / np.log(opts.q)))
+        rho = list(opts.r_inner * opts.q ** np.arange(n_fine + 1))
+        ratio = opts.q
+    else:
+        if not opts.q_outer >= opts.q:
+            raise ValueError(f"q_outer must be >= q, got {opts.q_outer} < {opts.q}")
+        if not 0 < opts.grade_start < opts.grade_end:
+            raise ValueError("need 0 < grade_start < grade_end")
+        rho = [opts.r_inner]
+        while rho[-1] < opts.r_fine:
+            ratio = graded_ratio(opts, rho[-1])
+            rho.append(rho[-1] * ratio)
     while rho[-1] * ratio < L:
         ratio = min(opts.q_far, ratio * 1.08)
         rho.append(rho[-1] * ratio)
@@ -73,6 +94,12 @@ def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
     else:
         rho.append(L)
     return np.asarray(rho)
+
+
+def graded_ratio(opts: MeshOptions, r: float) -> float:
+    """The ring ratio at radius r: q, rising to q_outer by a smooth step in ln r."""
+    w = np.clip(np.log(r / opts.grade_start) / np.log(opts.grade_end / opts.grade_start), 0.0, 1.0)
+    return float(opts.q + (opts.q_outer - opts.q) * w * w * (3 - 2 * w))
 
 
 def surface_angles(opts: MeshOptions) -> np.ndarray:

@@ -1,0 +1,188 @@
+"""Contact grown at zero load: the gel rolls onto the sphere node by node.
+
+Why a second growth procedure.  The paper's (march.py) brings the next node
+into contact by pushing the sphere in at fixed contact.  With surface tension
+the unloaded contact line has a finite opening angle, so the next node
+touches only under a large load (at s = 10, a/R = 0.98 the sphere is pushed
+to 3.3 R for a contact whose unloaded depth is 0.76 R), and once the contact
+line reaches the equator pushing no longer closes the gap at all: the gel
+beyond it lies over the sphere's upper half, and moving the sphere down only
+opens the wedge.  That, not the meshing, is why the paper stopped at a/R = 1.
+
+Here the sphere stays at zero load throughout, as for a bead that sinks into
+a gel by adhesion alone.  From the unloaded state at contact k, the next
+surface node is attached to the sphere where it is (which changes nothing)
+and then rolled onto it: the segment from the contact line (the last bonded
+node) to the node is rotated about the contact line until the node lies on
+the sphere, so the material arrives with the length it had, the way a
+peeled strip is laid back down.  Every intermediate state is an equilibrium
+at P = 0 with the sphere's position an unknown.  The work of the rolling
+constraint, int R_n . d(offset), is integrated over the rotation (Simpson);
+with P = 0 it is the only work done, so
+
+    Gamma_work(k+1)  = Gamma_work(k) + W_roll(k -> k+1)
+    Gamma_energy     = U_E + s (A_gel - A_gel,0)     of the state,
+
+and G = dGamma/dA as before.  Past the equator nothing changes: the contact
+is indexed by the contact line's polar angle phi, which keeps growing.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .contact import BondedSet, polar_angle, sphere_centre
+from .equilibrium import ConvergenceError, LinearContext, State, solve_state
+from .halfspace import HalfSpace
+from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrate,
+                    _seed_state, finish)
+
+
+def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
+    """Signed rotation alpha of the segment v (from the contact point b on the
+    unit sphere, centre at the origin) about b that puts b + R(alpha) v on
+    the sphere: the root of |b + R v|^2 = 1, i.e. b . R(alpha) v = -|v|^2/2,
+    nearest to alpha = 0."""
+    lv = np.hypot(*v)
+    if lv >= 2.0:
+        raise ConvergenceError("the next node is farther than the sphere's diameter from the "
+                               "contact line")
+    beta_b = np.arctan2(b[1], b[0])
+    beta_v = np.arctan2(v[1], v[0])
+    target = np.arccos(-0.5 * lv)  # the angle between b and R v once on the sphere
+    cands = np.array([beta_b + target, beta_b - target])
+    alphas = (cands - beta_v + np.pi) % (2 * np.pi) - np.pi
+    return float(alphas[np.argmin(np.abs(alphas))])
+
+
+def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
+    c, s = np.cos(alpha), np.sin(alpha)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samples: int,
+          solve_kw: dict, max_halvings: int = 6):
+    """Bond `nodes` (a surface edge's mid-side node and its far vertex, or one
+    node) and roll them onto the sphere at zero load, as one rigid segment
+    about the contact line, until the last lies on the sphere.  Rolling them
+    together keeps the P2 edge straight: a mid-side node rolled alone folds
+    its edge at the midpoint by the whole opening angle of the contact line
+    (90 deg at the equator), which inverts the cell.  Returns the final
+    state, the work done, Newton iterations and factorisations."""
+    centre = sphere_centre(state.delta)
+    b = bonds.offsets[-1].copy()  # the contact line: the last node bonded
+    v = hs.positions(state.x, nodes) - centre - b  # (m, 2)
+    alpha = roll_angle(b, v[-1])
+    # The segment's other nodes land a little inside the sphere (chord, not
+    # arc) when the last one touches: they are lifted onto it radially
+    # along the way, in proportion to t.
+    u1 = b + _rot(alpha, v.T).T
+    lift = 1.0 / np.hypot(u1[:, 0], u1[:, 1]) - 1.0
+    lift[-1] = 0.0
+
+    def offsets(t):
+        u = b + _rot(t * alpha, v.T).T
+        return u * (1.0 + t * lift)[:, None]
+
+    def doffsets(t):
+        u = b + _rot(t * alpha, v.T).T
+        du = alpha * _rot(t * alpha + 0.5 * np.pi, v.T).T
+        return du * (1.0 + t * lift)[:, None] + u * lift[:, None]
+
+    bonds.bond(nodes, offsets(0.0))
+    m, n = nodes.size, hs.n_nodes
+
+    def rate(st: State, t: float) -> float:
+        # dPi/dt = sum R_n . d(offset_n)/dt (the sphere's own work P d(delta) is 0)
+        R = hs.residual(st.x)
+        Rn = np.column_stack([R[nodes], R[nodes + n]])
+        return float(np.sum(Rn * doffsets(t)))
+
+    ts = np.linspace(0.0, 1.0, samples + 2)
+    rates, its, n_fact = [rate(state, 0.0)], 0, 0
+    t_now, lu = 0.0, None
+    for t in ts[1:]:
+        sub = [t]
+        halvings = 0
+        while sub:
+            t_try = sub[-1]
+            bonds.offsets[-m:] = offsets(t_try)
+            try:
+                st = solve_state(hs, bonds, state.x, state.delta, mode="load", load=0.0,
+                                 lu=lu, **solve_kw)
+            except ConvergenceError:
+                halvings += 1
+                if halvings > max_halvings:
+                    raise
+                sub.append(0.5 * (t_now + t_try))
+                continue
+            state, t_now, lu = st, t_try, st.lu
+            its += st.iterations
+            n_fact += st.factorizations
+            sub.pop()
+        rates.append(rate(state, t))
+    work = _integrate(ts, np.asarray(rates))
+    return state, work, its, n_fact
+
+
+def run_rolling_march(s: float, phi_max_deg: float = 150.0,
+                      options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
+    """March the contact at zero load from the seed to the contact angle phi_max_deg."""
+    t_start = time.perf_counter()
+    hs = HalfSpace(s, options.mesh)
+    bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
+    nodes = hs.surface_nodes
+    Xr = hs.X[0, nodes]
+    seed = nodes[Xr <= max(options.a_seed, 1e-12)]
+    bonds.bond(seed, np.column_stack([hs.X[0, seed], -np.sqrt(1 - hs.X[0, seed] ** 2)]))
+    k = seed.size
+    profile_nodes = nodes[Xr <= options.profile_radius]
+    n_vertices = hs.mesh.p.shape[1]
+    linear = LinearContext(hs, options.linear_solver)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
+    ns = max(options.unload_samples, 1)
+
+    start = _seed_state(hs, bonds, nodes[k], solve_kw)
+    state = solve_state(hs, bonds, start.x, start.delta, mode="load", load=0.0, **solve_kw)
+    work = hs.energy(state.x)  # the seed is bonded without history
+    rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
+                               "pr", "pz", "it", "nf")}
+    failure = None
+    phi_max = np.radians(phi_max_deg)
+    while k < nodes.size:
+        # A surface edge at a time: its mid-side node and far vertex (the
+        # surface nodes alternate vertex, mid-side, vertex, ...).
+        group = nodes[k:k + 2] if nodes[k] >= n_vertices else nodes[k:k + 1]
+        node = group[-1]
+        try:
+            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw)
+            _check_no_penetration(hs, state, nodes[k + group.size:])
+        except ConvergenceError as err:
+            failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
+            break
+        work += w
+        carry_its, carry_fact = its, n_fact
+        phi = polar_angle(bonds.offsets[-1])
+        k += group.size
+        if phi > phi_max:
+            break
+        pr = hs.positions(state.x, profile_nodes)
+        rec["phi"].append(phi)
+        rec["a"].append(bonds.offsets[-1][0])
+        rec["area"].append(2 * np.pi * (1 - np.cos(phi)))
+        rec["d"].append(state.delta)
+        rec["ge"].append(hs.energy(state.x))
+        rec["gw"].append(work)
+        rec["ld"].append(state.delta)
+        rec["lp"].append(0.0)
+        rec["ud"].append(np.full(ns + 2, state.delta))
+        rec["up"].append(np.zeros(ns + 2))
+        rec["pr"].append(pr[:, 0])
+        rec["pz"].append(pr[:, 1])
+        rec["it"].append(carry_its)
+        rec["nf"].append(carry_fact)
+        if progress is not None:
+            progress(np.degrees(phi), phi_max_deg)
+    return finish(hs, s, options, rec, failure, t_start)

@@ -1,0 +1,64 @@
+"""Contact grown at zero load (growth='rolling', solver/rolling.py), fast.
+
+Oracles: the paper's loading procedure, an independent path to the same
+contacts (below the equator the two must agree to the mesh error: the
+unloaded state at a given contact does not depend on how the bonded nodes
+were brought in, to first order in the element size), the energy balance
+(the rolling work against the stored energy) and the liquid limit."""
+
+import numpy as np
+import pytest
+
+from contactst.solver import MeshOptions, SolverOptions, run_march
+from contactst.solver.rolling import roll_angle
+from contactst.theory import liquid_depth
+
+COARSE = dict(mesh=MeshOptions(q=1.15), a_seed=0.02)
+
+
+@pytest.fixture(scope="module")
+def pair():
+    rolled = run_march(10.0, 35.0, SolverOptions(growth="rolling", **COARSE))
+    loaded = run_march(10.0, 35.0, SolverOptions(**COARSE))
+    return rolled, loaded
+
+
+def test_rolling_agrees_with_loading_below_the_equator(pair):
+    rolled, loaded = pair
+    assert rolled.failure is None and loaded.failure is None
+    a = np.linspace(0.08, 0.5, 8)
+    for field, tol in (("G", 0.01), ("d_over_R", 0.005)):
+        fr = np.interp(np.log(a), np.log(rolled.a_over_R), np.log(getattr(rolled, field)))
+        fl = np.interp(np.log(a), np.log(loaded.a_over_R), np.log(getattr(loaded, field)))
+        assert np.all(np.abs(fr - fl) < tol), (field, np.exp(fr - fl) - 1)
+
+
+def test_rolling_work_equals_stored_energy(pair):
+    r = pair[0]
+    sel = r.a_over_R > 0.05
+    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=1e-4)
+
+
+def test_rolling_states_carry_no_load_and_large_s_is_liquid():
+    r = run_march(100.0, 30.0, SolverOptions(growth="rolling", **COARSE))
+    assert r.failure is None
+    assert np.all(r.load_P == 0) and np.all(r.unload_P == 0)
+    sel = r.a_over_R > 0.05
+    assert np.all(np.abs(r.d_over_R[sel] / liquid_depth(r.W_over_sigma[sel]) - 1) < 0.04)
+
+
+def test_roll_angle_puts_the_node_on_the_sphere():
+    b = np.array([np.sin(1.2), -np.cos(1.2)])  # a contact point on the unit sphere
+    for v in (np.array([0.05, 0.0]), np.array([0.03, 0.04]), np.array([-0.01, 0.08])):
+        alpha = roll_angle(b, v)
+        c, s = np.cos(alpha), np.sin(alpha)
+        landed = b + np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+        assert abs(np.hypot(*landed) - 1) < 1e-12
+        assert abs(alpha) < np.pi
+
+
+def test_growth_is_checked():
+    with pytest.raises(ValueError, match="growth"):
+        run_march(1.0, 30.0, SolverOptions(growth="sliding"))
+    with pytest.raises(ValueError, match="rolling"):
+        run_march(1.0, 120.0, SolverOptions())  # loading stops at the equator
