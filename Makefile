@@ -2,6 +2,7 @@
 #   make test      fast tests            make slow     verification marches (tens of minutes)
 #   make table     the shipped table     make figures  the paper's figures from it
 #   make bench     march benchmark       make bench-sweep / bench-query
+#   make bench-peer  the flat punch against NGSolve (needs the bench extra)
 PYTHON ?= python
 CONTACTST ?= contactst
 JOBS ?= -1
@@ -13,7 +14,7 @@ TABLE_WORK := data/.contactst-table.work.h5
 TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
 FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png)
 
-.PHONY: install test slow bench bench-sweep bench-query table table-check figures
+.PHONY: install test slow bench bench-sweep bench-query bench-peer table table-check figures
 
 install:
 	$(PYTHON) -m pip install -e '.[test,plot]'
@@ -32,6 +33,9 @@ bench-sweep:
 
 bench-query:
 	$(PYTHON) benchmarks/query.py --out benchmarks/query-result.json
+
+bench-peer:
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PYTHON) benchmarks/peer/punch.py --profile --out benchmarks/peer/punch-result.json
 
 table: $(TABLE) $(TABLE_CSV)
 

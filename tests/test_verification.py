@@ -35,6 +35,23 @@ def test_jkr_at_s0():
     np.testing.assert_allclose(r.d_over_R[mid], jkr_depth_from_w(r.W_over_muR[mid]), rtol=0.02)
 
 
+def test_s0_reaches_a07_on_the_graded_mesh():
+    """On the uniform mesh the s = 0 march stops at a/R = 0.59 (the crack-tip
+    cell inverts); with the ring ratio graded to 1.17 by r = 0.9 R it reaches
+    0.75.  JKR's d(W) relation still holds there to 2% (README: at a/R = 0.7
+    W is 21.6% above eq (1), physics: +67.7% sphere, -29.7% finite strain,
+    +3.7% mesh), and the work integral still matches the stored energy."""
+    r = march(0.0, 50.0, q_outer=1.17)
+    assert r.failure is None and r.a_over_R.max() >= 0.7
+    sel = past_seed(r)
+    np.testing.assert_allclose(r.d_over_R[sel], jkr_depth_from_w(r.W_over_muR[sel]), rtol=0.02)
+    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
+    # Below r = 0.35 R the graded mesh is the uniform one: the same answers.
+    u = march(0.0, 35.0)
+    n = np.count_nonzero(u.a_over_R < 0.3)
+    np.testing.assert_allclose(r.G[:n], u.G[:n], rtol=1e-3)
+
+
 @pytest.mark.parametrize("s", [50.0, 100.0])
 def test_liquid_limit(s):
     r = march(s)
