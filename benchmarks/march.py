@@ -46,10 +46,12 @@ def main() -> None:
     ap.add_argument("--phi-max", type=float, default=90.0)
     ap.add_argument("--linear-solver", default=SolverOptions().linear_solver,
                     choices=linalg.BACKENDS)
+    ap.add_argument("--record-every", type=int, default=SolverOptions().record_every)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
 
-    opts = SolverOptions(mesh=MeshOptions(q=args.q), linear_solver=args.linear_solver)
+    opts = SolverOptions(mesh=MeshOptions(q=args.q), linear_solver=args.linear_solver,
+                         record_every=args.record_every)
     prof = cProfile.Profile()
     t0 = time.perf_counter()
     prof.enable()

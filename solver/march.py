@@ -59,6 +59,13 @@ class SolverOptions:
                   (solver/rolling.py): at zero load, each next node rolled
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
+    record_every: unload (and record a contact size) at every n-th surface
+                  vertex only.  The contact still grows node by node; G comes
+                  from a local fit over 7 recorded sizes.  At s = 1, q = 1.06,
+                  every 2nd vertex changes G by < 6.3e-4 and d by < 1e-4 up to
+                  a/R = 0.6, but d by up to 0.5% near the equator (where ln d
+                  curves fast in ln A), for 35% fewer Newton iterations and
+                  30% fewer factorisations.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -69,6 +76,7 @@ class SolverOptions:
     profile_radius: float = 4.0
     linear_solver: str = "auto"
     growth: str = "loading"
+    record_every: int = 1
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -130,6 +138,8 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
               options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact from the seed to the contact angle phi_max_deg."""
     validate(s, phi_max_deg, options.growth)
+    if not (isinstance(options.record_every, int) and options.record_every >= 1):
+        raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")
     if options.growth == "rolling":
@@ -157,6 +167,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     prev: tuple | None = None  # (loaded state after bonding, its path rate, stiffness, LU)
     phi_max = np.radians(phi_max_deg)
     carry_its = carry_fact = 0  # work of the mid-side steps, booked on the next record
+    vertices_bonded = 0
     while k < nodes.size:
         node = nodes[k]
         try:
@@ -188,7 +199,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                     w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
             bonds.bond(node, offset)
             rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded, linear)
-            if node >= n_vertices:
+            if node < n_vertices:
+                vertices_bonded += 1
+            if node >= n_vertices or vertices_bonded % options.record_every:
                 carry_its += loaded.iterations
                 carry_fact += loaded.factorizations + 1
                 # A mid-side node: bonded, but not a contact size of the
@@ -196,7 +209,8 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 # puts the edge singularity mid-element; with the edge on
                 # vertices only, every recorded state sees the same local
                 # discretisation (no vertex/mid-side alternation) and the
-                # march does half the unloading work.
+                # march does half the unloading work.  record_every > 1
+                # skips vertices too (see SolverOptions).
                 prev = (loaded, rate, k_load, lu)
                 k += 1
                 continue

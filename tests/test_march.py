@@ -51,3 +51,16 @@ def test_rows_have_the_query_names(jkr_march):
         assert key in row
     assert row["W_over_sigma"] is None  # infinite at s = 0
     assert all(np.isfinite(v) for k, v in row.items() if k != "W_over_sigma")
+
+
+def test_recording_every_second_vertex_keeps_the_same_states(jkr_march):
+    """The unloading branches leave the loading path alone, so recording every
+    2nd vertex must give exactly every 2nd state of the full march."""
+    r2 = run_march(0.0, 8.0, SolverOptions(mesh=COARSE.mesh, a_seed=COARSE.a_seed, record_every=2))
+    full = jkr_march
+    idx = [int(np.argmin(np.abs(full.a_over_R - a))) for a in r2.a_over_R]
+    np.testing.assert_allclose(r2.a_over_R, full.a_over_R[idx], rtol=1e-12)
+    np.testing.assert_allclose(r2.gamma_energy, full.gamma_energy[idx], rtol=1e-9)
+    assert r2.phi.size in (full.phi.size // 2, full.phi.size // 2 + 1)
+    with pytest.raises(ValueError, match="record_every"):
+        run_march(0.0, 8.0, SolverOptions(record_every=0))

@@ -1,10 +1,9 @@
 """Contact grown at zero load (growth='rolling', solver/rolling.py), fast.
 
 Oracles: the paper's loading procedure, an independent path to the same
-contacts (below the equator the two must agree to the mesh error: the
-unloaded state at a given contact does not depend on how the bonded nodes
-were brought in, to first order in the element size), the energy balance
-(the rolling work against the stored energy) and the liquid limit."""
+contacts (on the same mesh the two give the same unloaded states: at s = 10,
+q = 1.06, G agrees to 1e-4 up to a/R = 0.5 and 0.2% at 0.9), the energy
+balance (the rolling work against the stored energy) and the liquid limit."""
 
 import numpy as np
 import pytest
@@ -27,7 +26,7 @@ def test_rolling_agrees_with_loading_below_the_equator(pair):
     rolled, loaded = pair
     assert rolled.failure is None and loaded.failure is None
     a = np.linspace(0.08, 0.5, 8)
-    for field, tol in (("G", 0.01), ("d_over_R", 0.005)):
+    for field, tol in (("G", 2e-3), ("d_over_R", 2e-3)):
         fr = np.interp(np.log(a), np.log(rolled.a_over_R), np.log(getattr(rolled, field)))
         fl = np.interp(np.log(a), np.log(loaded.a_over_R), np.log(getattr(loaded, field)))
         assert np.all(np.abs(fr - fl) < tol), (field, np.exp(fr - fl) - 1)
