@@ -28,8 +28,8 @@ polar angle phi, which keeps growing past the equator.
 
 Below the equator both procedures give the same unloaded states (s = 10,
 q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Reach: the march ends
-where the cell next to the contact line inverts (phi = 88 deg at s = 10,
-71 deg at s = 1, 97 deg at s = 100 on q = 1.15).  Near the contact line the
+where the cell next to the contact line inverts (q = 1.06: phi = 95 deg at
+s = 100, 88 deg at s = 10, 71 deg at s = 1).  Near the contact line the
 gel meets the sphere at the liquid-like Young angle theta, cos theta =
 W/sigma - 1, so each rolled edge turns by 180 deg - theta against the cell
 below it (90 deg at the equator); past that the cell becomes a sliver at any
