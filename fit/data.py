@@ -1,0 +1,181 @@
+"""Reading measured beads: a CSV file into plain arrays (SI units).
+
+Columns (header names are case-insensitive; aliases in brackets):
+
+    R (radius)                    sphere radius
+    d (depth)                     indentation depth, optional if a is given
+    a (contact_radius)            contact radius, optional if d is given
+    d_err (d_sd, d_unc)           standard uncertainty of d (same units), optional
+    a_err (a_sd, a_unc)           standard uncertainty of a, optional
+    gel                           label: beads with the same label share a gel
+    E (youngs_modulus) or mu (shear_modulus)   the gel's modulus in Pa, optional
+                                  (else given on the command line)
+
+Lengths are metres unless `units` says otherwise.  Lines starting with '#'
+are comments.  An empty cell in d or a means "not measured"."""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "um": 1e-6, "nm": 1e-9}
+ALIASES = {
+    "R": ("r", "radius"),
+    "d": ("d", "depth"),
+    "a": ("a", "contact_radius"),
+    "d_err": ("d_err", "d_sd", "d_unc"),
+    "a_err": ("a_err", "a_sd", "a_unc"),
+    "gel": ("gel",),
+    "E": ("e", "youngs_modulus", "young_modulus"),
+    "mu": ("mu", "shear_modulus"),
+}
+# Plausibility limits that catch a unit mistake: the model neglects gravity,
+# which matters long before a bead reaches a centimetre, and no bead is
+# smaller than a nanometre.
+R_MAX_PLAUSIBLE = 1e-2  # m
+R_MIN_PLAUSIBLE = 1e-9  # m
+
+
+@dataclass
+class Beads:
+    """One entry per bead (SI units; NaN where a quantity was not measured)."""
+
+    R: np.ndarray
+    d: np.ndarray
+    a: np.ndarray
+    d_err: np.ndarray
+    a_err: np.ndarray
+    mu: np.ndarray      # shear modulus of the bead's gel, Pa (NaN: not given in the file)
+    gel: np.ndarray     # labels (str)
+    line: np.ndarray    # line number in the file, for messages
+
+    def __len__(self) -> int:
+        return self.R.size
+
+    def select(self, mask) -> "Beads":
+        return Beads(*(getattr(self, k)[mask] for k in self.__dataclass_fields__))
+
+
+def read_beads(path: str | Path, units: str = "m") -> Beads:
+    """The beads of a CSV file, checked, in SI units.  ValueError with a
+    message naming the line and column for anything unusable."""
+    if units not in LENGTH_UNITS:
+        raise ValueError(f"--units must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
+    scale = LENGTH_UNITS[units]
+    try:
+        with open(path, newline="") as fh:
+            lines = [(i, ln) for i, ln in enumerate(fh, start=1)
+                     if ln.strip() and not ln.lstrip().startswith("#")]
+    except OSError as err:
+        raise ValueError(f"cannot read {path}: {err.strerror}") from None
+    if not lines:
+        raise ValueError(f"{path} is empty (a header R, d and/or a is needed)")
+    rows = list(csv.reader([ln for _, ln in lines]))
+    header, body, numbers = [h.strip() for h in rows[0]], rows[1:], [i for i, _ in lines[1:]]
+    cols = _map_header(header, path)
+    if not body:
+        raise ValueError(f"{path} has a header but no beads")
+    n = len(body)
+    for raw, ln in zip(body, numbers):
+        if len(raw) != len(header):
+            raise ValueError(f"{path}, line {ln}: {len(raw)} cells, the header has {len(header)}")
+
+    def column(field, required):
+        if field not in cols:
+            return np.full(n, np.nan)
+        j = header.index(cols[field])
+        out = np.empty(n)
+        for i, (raw, ln) in enumerate(zip(body, numbers)):
+            text = raw[j].strip()
+            if text == "" and not required:
+                out[i] = np.nan
+                continue
+            try:
+                out[i] = float(text)
+            except ValueError:
+                raise ValueError(f"{path}, line {ln}, column {cols[field]}: {text!r} is not a "
+                                 "number") from None
+            if not math.isfinite(out[i]):
+                raise ValueError(f"{path}, line {ln}, column {cols[field]}: {text!r} is not a "
+                                 "finite number")
+        return out
+
+    R = column("R", True) * scale
+    d = column("d", False) * scale
+    a = column("a", False) * scale
+    d_err = column("d_err", False) * scale
+    a_err = column("a_err", False) * scale
+    line = np.array(numbers)
+    if "E" in cols and "mu" in cols:
+        raise ValueError(f"{path}: the header names both E and mu: keep one")
+    mu = column("E", True) / 3.0 if "E" in cols else column("mu", True)
+    if "gel" in cols:
+        j = header.index(cols["gel"])
+        gel = np.array([raw[j].strip() for raw in body], dtype=object)
+    else:
+        gel = np.full(n, "", dtype=object)
+    beads = Beads(R=R, d=d, a=a, d_err=d_err, a_err=a_err, mu=mu, gel=gel, line=line)
+    check_beads(beads, units, str(path))
+    return beads
+
+
+def _map_header(header: list[str], path) -> dict:
+    lower = {h.lower(): h for h in header}
+    found = {}
+    for field, aliases in ALIASES.items():
+        for alias in aliases:
+            if alias in lower:
+                found[field] = lower[alias]
+                break
+    missing = []
+    if "R" not in found:
+        missing.append("R (the sphere radius)")
+    if "d" not in found and "a" not in found:
+        missing.append("d and/or a (depth, contact radius)")
+    if missing:
+        raise ValueError(f"{path}: the header {header} lacks column(s) {'; '.join(missing)} "
+                         "(names: R, d, a, optional d_err, a_err, gel, E or mu)")
+    return found
+
+
+def check_beads(b: Beads, units: str = "m", where: str = "input") -> None:
+    """Physical and unit sanity of every bead; ValueError naming the line."""
+    def bad(i, msg):
+        raise ValueError(f"{where}, line {b.line[i]}: {msg}")
+
+    u = units if units != "m" else "metres"
+    for i in range(len(b)):
+        R, d, a = b.R[i], b.d[i], b.a[i]
+        if not R > 0:
+            bad(i, f"radius R must be > 0, got {R / LENGTH_UNITS.get(units, 1):g}")
+        if np.isnan(d) and np.isnan(a):
+            bad(i, "neither d nor a is given")
+        for name, v in (("d", d), ("a", a), ("d_err", b.d_err[i]), ("a_err", b.a_err[i])):
+            if not np.isnan(v) and not v > 0:
+                bad(i, f"{name} must be > 0, got {v / LENGTH_UNITS.get(units, 1):g}")
+        if not np.isnan(b.mu[i]) and not b.mu[i] > 0:
+            bad(i, f"the modulus must be > 0 Pa, got {b.mu[i]:g} (mu)")
+    Rmax, Rmin = float(np.max(b.R)), float(np.min(b.R))
+    if Rmax > R_MAX_PLAUSIBLE:
+        hint = ("are the lengths in micrometres? pass --units um" if units == "m" else
+                "check --units")
+        raise ValueError(f"{where}: radii up to {Rmax:g} m (read in {u}); beads this large sink "
+                         f"under gravity, which the model neglects: {hint}")
+    if Rmin < R_MIN_PLAUSIBLE:
+        hint = ("are the lengths already in metres? drop --units" if units != "m" else
+                "check the units")
+        raise ValueError(f"{where}: radii down to {Rmin:g} m (read in {u}), below a nanometre: "
+                         f"{hint}")
+    with np.errstate(invalid="ignore"):
+        for name, v, lim, why in (("a", b.a, 1.0, "a contact radius cannot exceed R"),
+                                  ("d", b.d, 2.0, "a depth beyond 2R means the bead is engulfed")):
+            over = np.flatnonzero(v > lim * b.R * (1 + 1e-9))
+            if over.size:
+                i = over[0]
+                bad(i, f"{name}/R = {v[i] / b.R[i]:.4g} > {lim:g}: {why} (are R and {name} in the "
+                       "same units?)")

@@ -1,0 +1,34 @@
+"""Synthetic beads from the FE surface: known W and sigma, relative noise.
+
+Used by the tests and by data/examples/make_example.py.  The noise is
+multiplicative Gaussian: y = y_FE (1 + noise eps), eps ~ N(0, 1), drawn for
+d and a of every bead from one numpy Generator (in that order: all d, then
+all a), so a seed fixes the data.  Beads the table does not answer (outside
+its reach at the true W and sigma) are dropped and their radii returned."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .data import Beads
+
+
+def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 0.03,
+                    seed: int | None = 0, gel: str = "", rng=None):
+    """(beads inside the reach, radii left out).  SI units: W, sigma N/m,
+    E Pa (mu = E/3), R m."""
+    from contactst.query.answer import answer
+
+    R = np.asarray(R, float)
+    mu = E / 3.0
+    res = answer(W, sigma, mu, R, interp)
+    rng = np.random.default_rng(seed) if rng is None else rng
+    eps = rng.standard_normal((2, R.size))
+    ok = np.array([e is None for e in res["error"]], dtype=bool)
+    d = res["d"] * (1 + noise * eps[0])
+    a = res["a"] * (1 + noise * eps[1])
+    n = int(ok.sum())
+    beads = Beads(R=R[ok], d=d[ok], a=a[ok], d_err=np.full(n, np.nan), a_err=np.full(n, np.nan),
+                  mu=np.full(n, mu), gel=np.full(n, gel, dtype=object),
+                  line=np.flatnonzero(ok) + 2)
+    return beads, R[~ok]
