@@ -64,7 +64,11 @@ PARAMS = ("W", "sigma")
 
 
 class FitError(ValueError):
-    """The data cannot be fitted (too few usable beads, none in reach...)."""
+    """The data cannot be fitted on this table (too few beads inside its reach)."""
+
+
+class BadData(FitError):
+    """The input itself cannot be fitted (too few values, inconsistent uncertainties): bad input."""
 
 
 class Surface:
@@ -172,15 +176,15 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     from scipy import stats
 
     if np.any(~(beads.mu > 0)):
-        raise FitError("every bead needs the shear modulus of its gel")
+        raise BadData("every bead needs the shear modulus of its gel")
     for name, (lo, hi) in (("W", prior_W), ("sigma", prior_sigma)):
         if not (0 < lo < hi and np.isfinite(hi)):
-            raise FitError(f"the prior range of {name} must satisfy 0 < lo < hi, got {lo:g}, {hi:g}")
+            raise BadData(f"the prior range of {name} must satisfy 0 < lo < hi, got {lo:g}, {hi:g}")
     lb = np.log([prior_W[0], prior_sigma[0]])
     ub = np.log([prior_W[1], prior_sigma[1]])
     obs = _observations(beads)
     if obs.weighted is None:
-        raise FitError("uncertainties are given for some measured d or a but not for all: give "
+        raise BadData("uncertainties are given for some measured d or a but not for all: give "
                        "d_err (and a_err) for every measured value, or none")
     _require(beads, np.ones(len(beads), bool), obs, "the data")
 
@@ -262,18 +266,22 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         excluded=excluded, notes=notes, bootstrap=boot)
 
 
-def fit_gels(beads: Beads, surface: Surface, shared: bool = False, **kw) -> list[FitResult]:
+def fit_gels(beads: Beads, surface: Surface, shared: bool = False, **kw):
     """One fit per gel label (each its own W and sigma), or one for all
-    (`shared`): the list of results, in the order the gels first appear."""
+    (`shared`), in the order the gels first appear: (results, failures),
+    failures a list of (gel, FitError) for gels the table cannot fit.  Bad
+    input (BadData) in any gel is raised."""
     if shared:
-        return [fit_beads(beads, surface, **kw)]
-    out = []
+        return [fit_beads(beads, surface, **kw)], []
+    out, failed = [], []
     for g in dict.fromkeys(beads.gel.tolist()):
         try:
             out.append(fit_beads(beads.select(beads.gel == g), surface, **kw))
+        except BadData as err:
+            raise BadData(f"gel {g!r}: {err}" if g else str(err)) from None
         except FitError as err:
-            raise FitError(f"gel {g!r}: {err}" if g else str(err)) from None
-    return out
+            failed.append((g, err))
+    return out, failed
 
 
 # ---------------------------------------------------------------- pieces
@@ -374,7 +382,7 @@ def _require(beads, used, obs, what):
     n_beads = int(used.sum())
     if n_obs >= MIN_OBSERVATIONS and n_beads >= MIN_BEADS:
         return
-    raise FitError(f"{what}: {n_beads} bead(s) with {n_obs} measured value(s); fitting W and "
+    raise BadData(f"{what}: {n_beads} bead(s) with {n_obs} measured value(s); fitting W and "
                    f"sigma with an error bar needs at least {MIN_BEADS} beads and "
                    f"{MIN_OBSERVATIONS} values (d and a count one each)")
 
@@ -382,7 +390,7 @@ def _require(beads, used, obs, what):
 def _no_consistent_set(beads, obs, surface, theta, code):
     out = np.flatnonzero(code != INSIDE)
     W, sig = np.exp(theta)
-    named = "; ".join(f"R = {beads.R[i]:.4g} m (line {beads.line[i]}): "
+    named = "; ".join(f"R = {beads.R[i] * 1e6:.4g} um (line {beads.line[i]}): "
                       f"{surface.reason(int(code[i]), sig / (beads.mu[i] * beads.R[i]))}"
                       for i in out)
     msg = (f"no set of {MIN_BEADS} or more beads ({MIN_OBSERVATIONS} or more values) stays "

@@ -172,10 +172,12 @@ def check_beads(b: Beads, units: str = "m", where: str = "input") -> None:
         raise ValueError(f"{where}: radii down to {Rmin:g} m (read in {u}), below a nanometre: "
                          f"{hint}")
     with np.errstate(invalid="ignore"):
-        for name, v, lim, why in (("a", b.a, 1.0, "a contact radius cannot exceed R"),
-                                  ("d", b.d, 2.0, "a depth beyond 2R means the bead is engulfed")):
+        # generous limits (a <= R and d <= 2R physically, plus measurement
+        # noise): they are here to catch lengths in different units
+        for name, v, lim, why in (("a", b.a, 1.5, "a contact radius cannot exceed R"),
+                                  ("d", b.d, 3.0, "a depth beyond 2R means the bead is engulfed")):
             over = np.flatnonzero(v > lim * b.R * (1 + 1e-9))
             if over.size:
                 i = over[0]
-                bad(i, f"{name}/R = {v[i] / b.R[i]:.4g} > {lim:g}: {why} (are R and {name} in the "
-                       "same units?)")
+                bad(i, f"{name}/R = {v[i] / b.R[i]:.4g}: {why} (are R and {name} in the same "
+                       "units?)")
