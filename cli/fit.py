@@ -158,13 +158,12 @@ def _human(results, table_path, data, units) -> str:
             plo, phi = r.profile[k][:2]
             if st in ("constrained", "poorly constrained"):
                 out.append(f"  {label} = {_mN(getattr(r, k)):>7} mN/m   {pct} CI {_mN(lo)} to "
-                           f"{_mN(hi)} mN/m ({r.ci_method}); profile likelihood {_mN(plo)} to "
-                           f"{_mN(phi)}")
+                           f"{_mN(hi)} mN/m; profile likelihood {_mN(plo)} to {_mN(phi)}")
                 if st == "poorly constrained":
                     out.append(f"          {r.statement[k]}")
             else:
-                out.append(f"  {label}: {st.upper() if st == 'unconstrained' else st} - "
-                           f"{r.statement[k]}")
+                out.append(f"  {label}: {r.statement[k]}")
+        out.append(f"  intervals: {r.ci_detail}")
         lo_s, hi_s = r.surface_share
         out.append(f"  surface tension takes {100 * lo_s:.0f}% to {100 * hi_s:.0f}% of the adhesion "
                    "energy (sigma d/(W R), dimensionless) in the fitted beads")
@@ -228,7 +227,7 @@ def _to_json(results, curves, table_path, data, units, shared, plot) -> dict:
                  for i in range(len(r.beads["R"]))]
         fits.append({
             "gels": r.gels, "mu": r.mu, "E": {g: 3 * m for g, m in r.mu.items()},
-            **params, "ci_method": r.ci_method, "level": r.level,
+            **params, "ci_method": r.ci_method, "ci_detail": r.ci_detail, "level": r.level,
             "n_beads": r.n_beads, "n_used": r.n_used, "n_obs": r.n_obs, "dof": r.dof,
             "scatter": r.scale, "weighted": r.weighted, "chi2": _num(r.chi2),
             "chi2_p": _num(r.chi2_p), "correlation": _num(r.correlation),

@@ -140,7 +140,8 @@ class FitResult:
     W: float
     sigma: float
     ci: dict                      # param -> (lo, hi), N/m
-    ci_method: str
+    ci_method: str                # "jacobian" or "bootstrap"
+    ci_detail: str                # how, in words
     profile: dict                 # param -> (lo, hi, reaches_lower_prior, reaches_upper_prior)
     status: dict                  # param -> "constrained", "poorly constrained", "upper bound",
     #                               "lower bound" or "unconstrained"
@@ -222,11 +223,15 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         se, corr = np.array([np.inf, np.inf]), float("nan")
     ci_ln = {k: (best[i] - q * se[i], best[i] + q * se[i]) for i, k in enumerate(PARAMS)}
     ci_method = "jacobian"
+    ci_detail = (f"Jacobian: Wald in ln W, ln sigma, "
+                 + ("normal quantile, the given uncertainties" if obs.weighted else
+                    f"Student t with {dof} dof, scatter from the residuals"))
     boot = None
     if bootstrap:
         boot = _bootstrap(beads, obs, surface, mask, best, r, dof, lb, ub, bootstrap, seed, level)
         ci_ln = boot.pop("ci_ln")
-        ci_method = f"bootstrap ({bootstrap} residual resamples, percentile)"
+        ci_method = "bootstrap"
+        ci_detail = f"bootstrap: {bootstrap} residual resamples, percentile"
     threshold = ssr + q * q * scale2
     profile = {k: _profile(i, best, resid, ssr, threshold, lb, ub, se[i])
                for i, k in enumerate(PARAMS)}
@@ -254,7 +259,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         gels=gels, mu=mu, W=float(np.exp(best[0])), sigma=float(np.exp(best[1])),
         ci={k: tuple(float(x) for x in np.exp(np.clip(ci_ln[k], lb[i], ub[i])))
             for i, k in enumerate(PARAMS)},
-        ci_method=ci_method,
+        ci_method=ci_method, ci_detail=ci_detail,
         profile={k: (float(np.exp(v[0])), float(np.exp(v[1])), bool(v[2]), bool(v[3]))
                  for k, v in profile.items()},
         status=status, statement=statement, prior=prior, level=level,
@@ -562,16 +567,17 @@ def _identifiability(name, value, ci_ln, prof, lb, ub, level):
         return ("poorly constrained",
                 f"{sym} = {mN(value)}, poorly constrained: its {pct} interval spans a factor "
                 f"{span:.3g} (more than {POOR_SPAN:g})")
+    edge = " (the JKR limit, sigma -> 0)" if name == "sigma" else ""
     if (at_lo or ci_at_lo) and not (at_hi or ci_at_hi):
         return ("upper bound",
-                f"{sym} unconstrained from below: the data are consistent with {sym} down to the "
-                f"prior's lower bound {mN(np.exp(lb))}; {pct} upper bound {sym} < "
-                f"{mN(np.exp(hi_p))} (profile likelihood)")
+                f"{sym} < {mN(np.exp(hi_p))} ({pct} upper bound, profile likelihood); "
+                f"unconstrained from below: the data are consistent with {sym} down to the "
+                f"prior's lower bound {mN(np.exp(lb))}{edge}")
     if (at_hi or ci_at_hi) and not (at_lo or ci_at_lo):
         return ("lower bound",
-                f"{sym} unconstrained from above: the data are consistent with {sym} up to the "
-                f"prior's upper bound {mN(np.exp(ub))}; {pct} lower bound {sym} > "
-                f"{mN(np.exp(lo_p))} (profile likelihood)")
+                f"{sym} > {mN(np.exp(lo_p))} ({pct} lower bound, profile likelihood); "
+                f"unconstrained from above: the data are consistent with {sym} up to the "
+                f"prior's upper bound {mN(np.exp(ub))}")
     if (at_lo or ci_at_lo) and (at_hi or ci_at_hi):
         return ("unconstrained",
                 f"{sym} unconstrained: the data allow any {sym} in the prior range "

@@ -1,0 +1,361 @@
+"""`contactst fit`: W and sigma recovered from synthetic beads, honest
+intervals and identifiability, the table's reach, and bad input.
+
+Oracles: the known (W, sigma) the synthetic beads were generated with
+(from the FE surface itself, contactst.query, plus 3% multiplicative
+Gaussian noise on d and a, fixed seeds), never the fit's own output.  The
+beads are the Style-like set of the issue: ten radii log-spaced from 3 to
+30 um, (W, sigma) = (60, 40) mN/m, E = 3, 85, 250, 500 kPa.  Only the beads
+the table answers at the true (W, sigma) are kept, and each test asserts
+how many that is: the shipped table stops at the equator (a/R <= 1, and
+a/R = 0.59 at s = 0), so on the softest gel it answers one bead of ten
+today.  When the table reaches further (issue 6) these tests cover more
+beads automatically: the counts are lower bounds, and the 3 kPa recovery
+test, an expected failure today, starts to assert the recovery."""
+
+from __future__ import annotations
+
+import json
+
+import h5py
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from contactst.cli.main import app
+from contactst.fit.core import (MIN_BEADS, BadData, FitError, Surface, fit_beads, fit_gels,
+                                fitted_curves)
+from contactst.fit.data import read_beads
+from contactst.fit.synthetic import synthetic_beads
+from contactst.query.interpolant import INSIDE, Interpolant, build_grid
+from contactst.query.table import read_marches, shipped_table
+
+runner = CliRunner()
+W_TRUE, SIGMA_TRUE = 0.060, 0.040            # N/m
+R_BEADS = np.geomspace(3e-6, 30e-6, 10)      # m
+NOISE = 0.03
+
+
+@pytest.fixture(scope="module")
+def interp() -> Interpolant:
+    return Interpolant(build_grid(read_marches(shipped_table())))
+
+
+@pytest.fixture(scope="module")
+def surface(interp) -> Surface:
+    return Surface(interp)
+
+
+@pytest.fixture(autouse=True)
+def private_cache(tmp_path_factory, monkeypatch):
+    # one cache per module run, so the CLI builds the grid once, not per test
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "fit-cache"))
+
+
+def beads_for(interp, E, seed=1, sigma=SIGMA_TRUE, R=R_BEADS):
+    return synthetic_beads(interp, W_TRUE, sigma, E, R, noise=NOISE, seed=seed)
+
+
+def inside(ci, value):
+    return ci[0] <= value <= ci[1]
+
+
+def write_csv(path, header, rows):
+    path.write_text(",".join(header) + "\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
+    return path
+
+
+def beads_csv(path, beads, scale=1e6, errors=False):
+    """The beads as a CSV in micrometres (the experimentalist's unit)."""
+    header = ["R", "d", "a"] + (["d_err", "a_err"] if errors else [])
+    rows = []
+    for i in range(len(beads)):
+        row = [f"{beads.R[i] * scale:.6g}", f"{beads.d[i] * scale:.6g}", f"{beads.a[i] * scale:.6g}"]
+        if errors:
+            row += [f"{NOISE * beads.d[i] * scale:.6g}", f"{NOISE * beads.a[i] * scale:.6g}"]
+        rows.append(row)
+    return write_csv(path, header, rows)
+
+
+# ---------------------------------------------------------------- the surface
+
+def test_continued_surface_is_the_query_inside_the_reach(interp, surface):
+    X, s = np.meshgrid(np.geomspace(1e-4, 10, 60), np.r_[0.0, np.geomspace(1e-3, 100, 59)])
+    d, a, code, _ = interp.evaluate(X, s)
+    dc, ac = surface.continued(X, s)
+    ok = code == INSIDE
+    assert ok.sum() > 1000
+    np.testing.assert_allclose(dc[ok], d[ok], rtol=1e-12)
+    np.testing.assert_allclose(ac[ok], a[ok], rtol=1e-12)
+    # beyond the reach it is finite (no NaN below engulfment), for the iterations
+    assert np.isfinite(dc[~ok & (X < 2 * s)]).all()
+
+
+# ---------------------------------------------------------------- the must-show cases
+
+def test_soft_gel_3kPa_recovers_W_and_sigma(interp, surface):
+    """(60, 40) mN/m on E = 3 kPa: W and sigma within 5%, the truths inside
+    the 95% intervals.  Today's table answers only the largest bead (R = 30
+    um, d/R = 0.73, a/R = 0.99): the others sink past the equator (d/R from
+    0.8 to 1.5).  One bead cannot give two parameters with an error bar, so
+    the fit refuses, and the recovery is an expected failure until the
+    table reaches past the equator; then the same test asserts it."""
+    beads, left_out = beads_for(interp, 3e3)
+    n = len(beads)
+    assert n >= 1 and n + left_out.size == R_BEADS.size  # 1 of 10 on the shipped table
+    if n < MIN_BEADS:
+        with pytest.raises(BadData, match=f"{n} bead"):
+            fit_beads(beads, surface)
+        pytest.xfail(f"only {n} of {R_BEADS.size} beads (R = {beads.R * 1e6} um) inside the "
+                     "table's reach at E = 3 kPa: the rest are past the equator")
+    r = fit_beads(beads, surface)
+    assert abs(r.W / W_TRUE - 1) < 0.05, (r.W, r.ci)
+    assert abs(r.sigma / SIGMA_TRUE - 1) < 0.05, (r.sigma, r.ci)
+    assert inside(r.ci["W"], W_TRUE) and inside(r.ci["sigma"], SIGMA_TRUE)
+    assert r.status["W"] == "constrained" and r.status["sigma"] == "constrained"
+
+
+@pytest.mark.parametrize("E", [85e3, 250e3, 500e3])
+def test_stiffer_gels_recover_W_with_the_truth_inside_the_intervals(interp, surface, E):
+    beads, left_out = beads_for(interp, E)
+    assert len(beads) == 10 and left_out.size == 0  # every bead inside the reach
+    r = fit_beads(beads, surface)
+    assert r.n_used == 10 and not r.excluded
+    assert abs(r.W / W_TRUE - 1) < 0.05
+    assert inside(r.ci["W"], W_TRUE) and inside(r.ci["sigma"], SIGMA_TRUE)
+    assert inside(r.profile["W"], W_TRUE) and inside(r.profile["sigma"], SIGMA_TRUE)
+    assert r.starts_agree
+    assert r.status["W"] == "constrained"
+
+
+def test_stiff_gel_500kPa_reports_sigma_poorly_constrained(interp, surface):
+    """Elasticity-dominated: surface tension takes 3-12% of the adhesion
+    energy, so sigma moves d and a by < 1% per 10% (while W is pinned to
+    +-4%).  Its interval is reported as wide, not as a precise value: for
+    seed 1 the status is 'poorly constrained' (95% interval wider than a
+    factor 2), and over 20 seeds sigma is flagged (poorly constrained or
+    unconstrained) in most while W never is."""
+    r = fit_beads(beads_for(interp, 500e3)[0], surface)
+    assert r.status["sigma"] != "constrained" and r.status["W"] == "constrained"
+    assert "poorly constrained" in r.statement["sigma"] or "unconstrained" in r.statement["sigma"]
+    assert r.surface_share[1] < 0.15
+    flagged, span_W, span_s = 0, [], []
+    for seed in range(20):
+        r = fit_beads(beads_for(interp, 500e3, seed=seed)[0], surface)
+        flagged += r.status["sigma"] != "constrained"
+        assert r.status["W"] == "constrained"
+        span_W.append(np.log(r.ci["W"][1] / r.ci["W"][0]))
+        span_s.append(np.log(r.ci["sigma"][1] / r.ci["sigma"][0]))
+    assert flagged >= 15, flagged
+    assert np.median(span_s) > 5 * np.median(span_W)
+
+
+def test_coverage_of_the_95_percent_intervals_over_20_seeds(interp, surface):
+    """At 85 kPa (every bead inside today's table): the true W and sigma
+    lie inside the Jacobian 95% intervals for at least 17 of 20 seeds each
+    (17 or more with probability 0.98 if the coverage is 95%)."""
+    hits = {"W": 0, "sigma": 0}
+    for seed in range(20):
+        r = fit_beads(beads_for(interp, 85e3, seed=seed)[0], surface)
+        hits["W"] += inside(r.ci["W"], W_TRUE)
+        hits["sigma"] += inside(r.ci["sigma"], SIGMA_TRUE)
+    assert hits["W"] >= 17 and hits["sigma"] >= 17, hits
+
+
+def test_jkr_edge_sigma_zero_gives_an_upper_bound(interp, surface):
+    """sigma = 0 (JKR): the fit reaches the prior's lower bound and reports
+    only an upper bound on sigma, and W within 5%.  Today's table answers 7
+    of the 10 beads at s = 0 (a/R <= 0.59)."""
+    beads, _ = beads_for(interp, 500e3, sigma=0.0, seed=3)
+    assert len(beads) >= 7
+    r = fit_beads(beads, surface)
+    assert r.status["sigma"] == "upper bound"
+    assert r.profile["sigma"][2]  # reaches the prior's lower bound
+    assert "upper bound" in r.statement["sigma"]
+    assert abs(r.W / W_TRUE - 1) < 0.05 and inside(r.ci["W"], W_TRUE)
+
+
+def test_given_uncertainties_are_used_as_weights(interp, surface, tmp_path):
+    beads, _ = beads_for(interp, 85e3)
+    b = read_beads(beads_csv(tmp_path / "b.csv", beads, errors=True), units="um")
+    b.mu[:] = 85e3 / 3
+    r = fit_beads(b, surface)
+    assert r.weighted and r.chi2 is not None and 0.2 < r.chi2 / r.dof < 3
+    assert "given uncertainties" in r.ci_detail
+    assert inside(r.ci["W"], W_TRUE) and inside(r.ci["sigma"], SIGMA_TRUE)
+
+
+def test_bootstrap_intervals(interp, surface):
+    r = fit_beads(beads_for(interp, 85e3)[0], surface, bootstrap=60, seed=0)
+    assert r.ci_method == "bootstrap" and "60 residual resamples" in r.ci_detail
+    assert inside(r.ci["W"], W_TRUE) and inside(r.ci["sigma"], SIGMA_TRUE)
+    assert r.ci["W"][0] < r.W < r.ci["W"][1]
+
+
+def test_several_gels_each_or_shared(interp, surface):
+    parts = [beads_for(interp, E, seed=i)[0] for i, E in enumerate((85e3, 250e3, 500e3))]
+    for b, g in zip(parts, "ABC"):
+        b.gel[:] = g
+    allb = type(parts[0])(*(np.concatenate([getattr(p, k) for p in parts])
+                            for k in parts[0].__dataclass_fields__))
+    each, failed = fit_gels(allb, surface)
+    assert [r.gels for r in each] == [["A"], ["B"], ["C"]] and not failed
+    (shared,), _ = fit_gels(allb, surface, shared=True)
+    assert shared.gels == ["A", "B", "C"] and shared.n_used == 30
+    assert abs(shared.W / W_TRUE - 1) < 0.05
+    assert inside(shared.ci["W"], W_TRUE) and inside(shared.ci["sigma"], SIGMA_TRUE)
+    # one W and sigma from three gels is tighter than from the stiffest alone
+    span = lambda r: r.ci["sigma"][1] / r.ci["sigma"][0]  # noqa: E731
+    assert span(shared) < span(each[2])
+    curves = fitted_curves(shared, surface)
+    assert set(curves) == {"A", "B", "C"} and len(curves["A"]["R"]) == 60
+
+
+# ---------------------------------------------------------------- the table's reach
+
+def cut_table(src_path, path, a_max):
+    """The shipped table's marches cut at a/R = a_max: a table whose reach
+    ends inside the beads' range, whatever the shipped table reaches."""
+    with h5py.File(src_path, "r") as src, h5py.File(path, "w") as dst:
+        dst.attrs["format"] = "contactst-sweep"
+        for name, g in src["marches"].items():
+            if "G" not in g:
+                continue
+            keep = g["a_over_R"][()] <= a_max
+            h = dst.create_group(f"marches/{name}")
+            h.attrs["s"] = g.attrs["s"]
+            for k in ("W_over_muR", "d_over_R", "a_over_R", "phi", "G"):
+                h[k] = g[k][()][keep]
+    return path
+
+
+@pytest.fixture(scope="module")
+def short_table(tmp_path_factory):
+    return cut_table(shipped_table(), tmp_path_factory.mktemp("short") / "short.h5", 0.8)
+
+
+@pytest.fixture(scope="module")
+def tiny_table(tmp_path_factory):
+    return cut_table(shipped_table(), tmp_path_factory.mktemp("tiny") / "tiny.h5", 0.3)
+
+
+def test_beads_outside_the_reach_are_named_and_the_rest_fitted(interp, short_table, tmp_path):
+    """85 kPa beads (a/R from 0.56 to 0.91 at the truth) on a table cut at
+    a/R = 0.8: the small beads are outside, named by R and reason, and the
+    large ones are fitted, W still within 5%."""
+    beads, _ = beads_for(interp, 85e3)
+    csv = beads_csv(tmp_path / "b.csv", beads)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "85e3", "--table",
+                              str(short_table), "--json"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)["fits"][0]
+    excluded = {round(e["R"] * 1e6, 2) for e in out["excluded"]}
+    a_true = beads.a / beads.R
+    clearly_out = {round(R * 1e6, 2) for R, aR in zip(beads.R, a_true) if aR > 0.85}
+    clearly_in = {round(R * 1e6, 2) for R, aR in zip(beads.R, a_true) if aR < 0.72}
+    assert len(clearly_out) == 2 and len(clearly_in) == 4
+    assert clearly_out <= excluded and not (clearly_in & excluded)
+    assert all("past the largest computed contact" in e["reason"] for e in out["excluded"])
+    assert out["n_used"] == 10 - len(excluded)
+    assert abs(out["W"]["best_fit"] / W_TRUE - 1) < 0.05
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "85e3", "--table",
+                              str(short_table)])
+    assert "not fitted" in res.stdout and "past the largest computed contact" in res.stdout
+
+
+def test_too_few_beads_inside_the_reach_is_refused_with_them_named(interp, tiny_table, tmp_path):
+    """Every bead past a table cut at a/R = 0.3: exit 1, each bead named."""
+    beads, _ = beads_for(interp, 85e3)
+    csv = beads_csv(tmp_path / "b.csv", beads)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "85e3", "--table",
+                              str(tiny_table)])
+    assert res.exit_code == 1, res.output
+    assert "cannot be fitted on this table" in res.stderr
+    assert "R = 3 um" in res.stderr and "R = 30 um" in res.stderr
+    assert res.stderr.count("past the largest computed contact") == 10
+
+
+# ---------------------------------------------------------------- the command
+
+def test_cli_text_json_and_plot(interp, tmp_path):
+    beads, _ = beads_for(interp, 500e3)
+    csv = beads_csv(tmp_path / "b.csv", beads)
+    png = tmp_path / "fit.png"
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "--youngs-modulus", "500e3",
+                              "--plot", str(png)])
+    assert res.exit_code == 0, res.output
+    assert "mN/m" in res.stdout and "poorly constrained" in res.stdout
+    assert png.stat().st_size > 10_000
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "--shear-modulus",
+                              str(500e3 / 3), "--json"])
+    assert res.exit_code == 0
+    out = json.loads(res.stdout)
+    f = out["fits"][0]
+    assert f["W"]["unit"] == "N/m" and f["sigma"]["status"] == "poorly constrained"
+    assert f["W"]["ci"][0] < f["W"]["value"] < f["W"]["ci"][1]
+    assert len(f["beads"]) == 10 and f["beads"][0]["d_residual"] is not None
+    assert f["ci_method"] == "jacobian" and out["failed"] == []
+
+
+def test_unconstrained_sigma_has_no_value_in_json(interp, tmp_path):
+    beads, _ = beads_for(interp, 500e3, sigma=0.0, seed=3)
+    csv = beads_csv(tmp_path / "b.csv", beads)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "500e3", "--json"])
+    s = json.loads(res.stdout)["fits"][0]["sigma"]
+    assert s["status"] == "upper bound" and s["value"] is None and s["upper_bound"] > 0
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "500e3"])
+    lines = res.stdout.splitlines()
+    assert any(ln.startswith("  sigma: sigma < ") for ln in lines)
+    assert not any(ln.startswith("  sigma =") for ln in lines)  # no spurious value
+
+
+GOOD = [["3", "0.52", "1.96"], ["10", "0.85", "5.0"], ["30", "1.2", "10"]]
+
+
+@pytest.mark.parametrize("header, rows, args, message", [
+    (["d", "a"], [r[1:] for r in GOOD], ["--units", "um"], "lacks column(s) R"),
+    (["R", "depth_um"], [r[:2] for r in GOOD], ["--units", "um"], "d and/or a"),
+    (["R", "d", "a"], [["-3", "0.5", "2"]] + GOOD[1:], ["--units", "um"], "R must be > 0"),
+    (["R", "d", "a"], [GOOD[0]], ["--units", "um"], "1 bead(s) with 2 measured value(s)"),
+    (["R", "d", "a"], GOOD, [], "pass --units um"),
+    (["R", "d", "a"], [[f"{float(x) * 1e-6:g}" for x in r] for r in GOOD], ["--units", "um"],
+     "drop --units"),
+    (["R", "d", "a"], [["3e-6", "0.5", "2e-6"]] + [[f"{float(x) * 1e-6:g}" for x in r]
+                                                   for r in GOOD[1:]], [], "same units"),
+    (["R", "d", "a"], [["3", "x", "2"]] + GOOD[1:], ["--units", "um"], "'x' is not a number"),
+    (["R", "d", "a", "d_err"], [r + ["0.02"] for r in GOOD], ["--units", "um"],
+     "not for all"),
+    (["R", "d", "a"], GOOD, ["--units", "inch"], "--units must be one of"),
+])
+def test_bad_input_is_refused_with_a_clear_message(tmp_path, header, rows, args, message):
+    csv = write_csv(tmp_path / "bad.csv", header, rows)
+    res = runner.invoke(app, ["fit", str(csv), "-E", "500e3"] + args)
+    assert res.exit_code == 2, res.output
+    assert res.stderr.startswith("error:") and message in res.stderr, res.stderr
+
+
+@pytest.mark.parametrize("extra, file_E, message", [
+    ([], False, "missing the gel's modulus"),
+    (["-E", "500e3", "--mu", "1e5"], False, "not both"),
+    (["-E", "500e3"], True, "keep one"),
+    (["-E", "3"], False, "modulus is in Pa"),
+    (["-E", "-5"], False, "> 0 Pa"),
+])
+def test_modulus_errors(tmp_path, extra, file_E, message):
+    header = ["R", "d", "a"] + (["E"] if file_E else [])
+    rows = [r + (["500e3"] if file_E else []) for r in GOOD]
+    csv = write_csv(tmp_path / "m.csv", header, rows)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um"] + extra)
+    assert res.exit_code == 2 and message in res.stderr, res.stderr
+
+
+def test_different_moduli_need_a_gel_column(tmp_path):
+    rows = [GOOD[0] + ["85e3"], GOOD[1] + ["500e3"], GOOD[2] + ["500e3"]]
+    csv = write_csv(tmp_path / "m.csv", ["R", "d", "a", "E"], rows)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um"])
+    assert res.exit_code == 2 and "gel column" in res.stderr
+
+
+def test_missing_file(tmp_path):
+    res = runner.invoke(app, ["fit", str(tmp_path / "none.csv"), "-E", "3e3"])
+    assert res.exit_code == 2 and "cannot read" in res.stderr
