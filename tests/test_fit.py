@@ -359,3 +359,20 @@ def test_different_moduli_need_a_gel_column(tmp_path):
 def test_missing_file(tmp_path):
     res = runner.invoke(app, ["fit", str(tmp_path / "none.csv"), "-E", "3e3"])
     assert res.exit_code == 2 and "cannot read" in res.stderr
+
+
+def test_the_example_data_set(tmp_path):
+    """data/examples/style-like-beads.csv (W = 60, sigma = 40 mN/m, E = 85,
+    250, 500 kPa, 3% noise): every gel's intervals and the shared fit's hold
+    the truth; W within 5%."""
+    from pathlib import Path
+
+    csv = Path(__file__).parents[1] / "data" / "examples" / "style-like-beads.csv"
+    for extra in ([], ["--shared"]):
+        res = runner.invoke(app, ["fit", str(csv), "--units", "um", "--json"] + extra)
+        assert res.exit_code == 0, res.output
+        fits = json.loads(res.stdout)["fits"]
+        assert len(fits) == (1 if extra else 3) and sum(f["n_used"] for f in fits) == 30
+        for f in fits:
+            assert abs(f["W"]["best_fit"] / W_TRUE - 1) < 0.05
+            assert inside(f["W"]["ci"], W_TRUE) and inside(f["sigma"]["ci"], SIGMA_TRUE)
