@@ -171,7 +171,7 @@ def _human(results, table_path, data, units) -> str:
             out.append(f"  chi^2/dof = {r.chi2 / r.dof:.3g} (p = {r.chi2_p:.3g}) with the given "
                        "uncertainties")
         else:
-            out.append(f"  scatter {100 * r.scale:.2g}% rms (relative, estimated from the residuals: "
+            out.append(f"  scatter {100 * r.scale:.2g}% (relative, sqrt(SSR/dof) of the residuals: "
                        "no uncertainties given)")
         out.append(f"  correlation of ln W and ln sigma {r.correlation:.3f}; {r.starts_note}")
         for note in r.notes:

@@ -99,7 +99,7 @@ class Surface:
         return d, a
 
     def reach(self, X, s):
-        """The table's limit codes (INSIDE = 0) and their messages."""
+        """The table's limit codes (INSIDE = 0: the table answers)."""
         _, _, code, _ = self.interp.evaluate(X, s)
         return code
 
@@ -152,7 +152,7 @@ class FitResult:
     n_used: int
     n_obs: int
     dof: int
-    scale: float                  # rms relative residual (or sqrt chi^2/dof with uncertainties)
+    scale: float                  # sqrt(SSR/dof): the relative scatter (sqrt(chi^2/dof) if weighted)
     weighted: bool                # per-point uncertainties used
     chi2: float | None
     chi2_p: float | None
@@ -241,11 +241,11 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     for i, k in enumerate(PARAMS):
         status[k], statement[k] = _identifiability(k, np.exp(best[i]), ci_ln[k], profile[k],
                                                    lb[i], ub[i], level)
-    starts_agree, note = _compare_starts(starts, ssr, status)
+    starts_agree, note = _compare_starts(starts, ssr)
     notes = []
     if obs.weighted and chi2_p is not None and chi2_p < 0.01:
         notes.append(f"chi^2/dof = {chi2 / dof:.3g}: the scatter is larger than the given "
-                     "uncertainties allow (p = {:.2g}); the intervals assume them".format(chi2_p))
+                     f"uncertainties allow (p = {chi2_p:.2g}); the intervals assume them")
     d_fit, a_fit = _model(best, beads, surface, continued=False)
     share = np.exp(best[1] - best[0]) * d_fit[used] / beads.R[used]
     excluded = [(int(beads.line[i]), str(beads.gel[i]), float(beads.R[i]),
@@ -266,8 +266,9 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         n_beads=len(beads), n_used=int(used.sum()), n_obs=n, dof=dof,
         scale=float(np.sqrt(ssr / dof)), weighted=bool(obs.weighted), chi2=chi2, chi2_p=chi2_p,
         correlation=corr, condition=cond,
-        surface_share=(float(np.min(share)), float(np.max(share))), starts=starts, starts_agree=starts_agree,
-        starts_note=note, beads=_bead_table(beads, used, code, d_fit, a_fit, rel, obs),
+        surface_share=(float(np.min(share)), float(np.max(share))), starts=starts,
+        starts_agree=starts_agree, starts_note=note,
+        beads=_bead_table(beads, used, code, d_fit, a_fit, rel),
         excluded=excluded, notes=notes, bootstrap=boot)
 
 
@@ -588,7 +589,7 @@ def _identifiability(name, value, ci_ln, prof, lb, ub, level):
             f"{MAX_SPAN:g}; no value is reported")
 
 
-def _compare_starts(starts, ssr, status):
+def _compare_starts(starts, ssr):
     ok = [s for s in starts if np.isfinite(s.ssr)]
     if len(ok) < 2:
         return True, "one start converged"
@@ -635,7 +636,7 @@ def _bootstrap(b, obs, surface, mask, best, r, dof, lb, ub, n_boot, seed, level)
     return {"ci_ln": ci, "n": n_boot, "seed": seed}
 
 
-def _bead_table(b, used, code, d_fit, a_fit, rel, obs):
+def _bead_table(b, used, code, d_fit, a_fit, rel):
     n = len(b)
     return {"line": b.line.tolist(), "gel": [str(g) for g in b.gel], "R": b.R.tolist(),
             "mu": b.mu.tolist(),

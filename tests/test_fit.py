@@ -96,8 +96,9 @@ def test_continued_surface_is_the_query_inside_the_reach(interp, surface):
 def test_soft_gel_3kPa_recovers_W_and_sigma(interp, surface):
     """(60, 40) mN/m on E = 3 kPa: W and sigma within 5%, the truths inside
     the 95% intervals.  Today's table answers only the largest bead (R = 30
-    um, d/R = 0.73, a/R = 0.99): the others sink past the equator (d/R from
-    0.8 to 1.5).  One bead cannot give two parameters with an error bar, so
+    um, d/R = 0.73, a/R = 0.99): the others' contacts pass the largest the
+    table computed, at the equator (eq 12 puts their d/R at 0.84 to 1.33).
+    One bead cannot give two parameters with an error bar, so
     the fit refuses, and the recovery is an expected failure until the
     table reaches past the equator; then the same test asserts it."""
     beads, left_out = beads_for(interp, 3e3)
