@@ -151,16 +151,17 @@ def test_stiff_gel_500kPa_reports_sigma_poorly_constrained(interp, surface):
     assert np.median(span_s) > 5 * np.median(span_W)
 
 
-def test_coverage_of_the_95_percent_intervals_over_20_seeds(interp, surface):
+def test_coverage_of_the_95_percent_intervals_over_40_seeds(interp, surface):
     """At 85 kPa (every bead inside today's table): the true W and sigma
-    lie inside the Jacobian 95% intervals for at least 17 of 20 seeds each
-    (17 or more with probability 0.98 if the coverage is 95%)."""
+    lie inside the Jacobian 95% intervals for at least 35 of 40 seeds each
+    (35 or more with probability 0.986 if the coverage is 95%; 38 and 37 of
+    40 on the shipped table)."""
     hits = {"W": 0, "sigma": 0}
-    for seed in range(20):
+    for seed in range(40):
         r = fit_beads(beads_for(interp, 85e3, seed=seed)[0], surface)
         hits["W"] += inside(r.ci["W"], W_TRUE)
         hits["sigma"] += inside(r.ci["sigma"], SIGMA_TRUE)
-    assert hits["W"] >= 17 and hits["sigma"] >= 17, hits
+    assert hits["W"] >= 35 and hits["sigma"] >= 35, hits
 
 
 def test_jkr_edge_sigma_zero_gives_an_upper_bound(interp, surface):
