@@ -26,7 +26,8 @@ def fit(
                               help="Length unit of R, d, a and their uncertainties in the file: "
                                    "m (default), mm, um (micrometres) or nm."),
     shared: bool = typer.Option(False, "--shared",
-                                help="One W and one sigma for all gels (default: each gel its own)."),
+                                help="One W and one sigma for all gels (default: each gel "
+                                     "its own)."),
     table: Path = typer.Option(None, "--table", help="Sweep file (default: the shipped table)."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object on stdout."),
     plot: Path = typer.Option(None, "--plot", help="Write d and a against R (log axes: data, fit, "
@@ -116,7 +117,8 @@ def _set_modulus(beads, E, mu) -> None:
         if in_file:
             raise ValueError(f"the file has a modulus column and {name} is given too: keep one")
         if not (math.isfinite(given) and given > 0):
-            raise ValueError(f"{name} must be a finite number > 0 Pa, got {E if E is not None else mu}")
+            raise ValueError(f"{name} must be a finite number > 0 Pa, got "
+                             f"{E if E is not None else mu}")
         beads.mu[:] = given
     elif not in_file:
         raise ValueError("missing the gel's modulus: --youngs-modulus E or --shear-modulus mu "
@@ -165,8 +167,8 @@ def _human(results, table_path, data, units) -> str:
                 out.append(f"  {label}: {r.statement[k]}")
         out.append(f"  intervals: {r.ci_detail}")
         lo_s, hi_s = r.surface_share
-        out.append(f"  surface tension takes {100 * lo_s:.0f}% to {100 * hi_s:.0f}% of the adhesion "
-                   "energy (sigma d/(W R), dimensionless) in the fitted beads")
+        out.append(f"  surface tension takes {100 * lo_s:.0f}% to {100 * hi_s:.0f}% of the "
+                   "adhesion energy (sigma d/(W R), dimensionless) in the fitted beads")
         if r.weighted:
             out.append(f"  chi^2/dof = {r.chi2 / r.dof:.3g} (p = {r.chi2_p:.3g}) with the given "
                        "uncertainties")

@@ -152,7 +152,7 @@ class FitResult:
     n_used: int
     n_obs: int
     dof: int
-    scale: float                  # sqrt(SSR/dof): the relative scatter (sqrt(chi^2/dof) if weighted)
+    scale: float                  # sqrt(SSR/dof): relative scatter (sqrt(chi^2/dof) if weighted)
     weighted: bool                # per-point uncertainties used
     chi2: float | None
     chi2_p: float | None
@@ -223,7 +223,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         se, corr = np.array([np.inf, np.inf]), float("nan")
     ci_ln = {k: (best[i] - q * se[i], best[i] + q * se[i]) for i, k in enumerate(PARAMS)}
     ci_method = "jacobian"
-    ci_detail = (f"Jacobian: Wald in ln W, ln sigma, "
+    ci_detail = ("Jacobian: Wald in ln W, ln sigma, "
                  + ("normal quantile, the given uncertainties" if obs.weighted else
                     f"Student t with {dof} dof, scatter from the residuals"))
     boot = None

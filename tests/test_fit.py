@@ -23,7 +23,7 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst.fit.core import (MIN_BEADS, BadData, FitError, Surface, fit_beads, fit_gels,
+from contactst.fit.core import (MIN_BEADS, BadData, Surface, fit_beads, fit_gels,
                                 fitted_curves)
 from contactst.fit.data import read_beads
 from contactst.fit.synthetic import synthetic_beads
@@ -70,7 +70,7 @@ def beads_csv(path, beads, scale=1e6, errors=False):
     header = ["R", "d", "a"] + (["d_err", "a_err"] if errors else [])
     rows = []
     for i in range(len(beads)):
-        row = [f"{beads.R[i] * scale:.6g}", f"{beads.d[i] * scale:.6g}", f"{beads.a[i] * scale:.6g}"]
+        row = [f"{v[i] * scale:.6g}" for v in (beads.R, beads.d, beads.a)]
         if errors:
             row += [f"{NOISE * beads.d[i] * scale:.6g}", f"{NOISE * beads.a[i] * scale:.6g}"]
         rows.append(row)
