@@ -378,3 +378,17 @@ def test_the_example_data_set(tmp_path):
         for f in fits:
             assert abs(f["W"]["best_fit"] / W_TRUE - 1) < 0.05
             assert inside(f["W"]["ci"], W_TRUE) and inside(f["sigma"]["ci"], SIGMA_TRUE)
+
+
+def test_a_gel_the_table_cannot_fit_does_not_stop_the_others(interp, short_table, tmp_path):
+    """Gel X's beads sink past the equator (d = 1.2 R, a = 0.95 R): outside a
+    table cut at a/R = 0.8 whatever W and sigma; gel A is fitted anyway."""
+    beads, _ = beads_for(interp, 85e3)
+    rows = [["A", "85e3"] + [f"{v[i] * 1e6:.6g}" for v in (beads.R, beads.d, beads.a)]
+            for i in range(len(beads))]
+    rows += [["X", "3e3"] + [f"{f * R * 1e6:.6g}" for f in (1.0, 1.2, 0.95)] for R in beads.R]
+    csv = write_csv(tmp_path / "g.csv", ["gel", "E", "R", "d", "a"], rows)
+    res = runner.invoke(app, ["fit", str(csv), "--units", "um", "--table", str(short_table)])
+    assert res.exit_code == 1
+    assert "gel 'A': E = 85 kPa" in res.stdout and "W     =" in res.stdout
+    assert "error: gel 'X': no set of 2 or more beads" in res.stderr
