@@ -243,9 +243,13 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
                                                    lb[i], ub[i], level)
     starts_agree, note = _compare_starts(starts, ssr)
     notes = []
-    if obs.weighted and chi2_p is not None and chi2_p < 0.01:
+    if obs.weighted and chi2_p < 0.01:
         notes.append(f"chi^2/dof = {chi2 / dof:.3g}: the scatter is larger than the given "
                      f"uncertainties allow (p = {chi2_p:.2g}); the intervals assume them")
+    elif obs.weighted and chi2_p > 0.99:
+        notes.append(f"chi^2/dof = {chi2 / dof:.3g}: the scatter is smaller than the given "
+                     f"uncertainties suggest (p = {1 - chi2_p:.2g} for so small a chi^2); the "
+                     "intervals assume them and may be too wide")
     d_fit, a_fit = _model(best, beads, surface, continued=False)
     share = np.exp(best[1] - best[0]) * d_fit[used] / beads.R[used]
     excluded = [(int(beads.line[i]), str(beads.gel[i]), float(beads.R[i]),

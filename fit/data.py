@@ -68,7 +68,8 @@ def read_beads(path: str | Path, units: str = "m") -> Beads:
         raise ValueError(f"--units must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
     scale = LENGTH_UNITS[units]
     try:
-        with open(path, newline="") as fh:
+        # utf-8-sig: a spreadsheet's byte-order mark is not part of the first name
+        with open(path, newline="", encoding="utf-8-sig") as fh:
             lines = [(i, ln) for i, ln in enumerate(fh, start=1)
                      if ln.strip() and not ln.lstrip().startswith("#")]
     except OSError as err:

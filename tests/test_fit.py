@@ -392,3 +392,14 @@ def test_a_gel_the_table_cannot_fit_does_not_stop_the_others(interp, short_table
     assert res.exit_code == 1
     assert "gel 'A': E = 85 kPa" in res.stdout and "W     =" in res.stdout
     assert "error: gel 'X': no set of 2 or more beads" in res.stderr
+
+
+def test_spreadsheet_csv_bom_crlf_comments_and_aliases(tmp_path):
+    """A spreadsheet's CSV: byte-order mark, CRLF line ends, comment lines,
+    header aliases (radius, depth, contact_radius) and an unmeasured a."""
+    p = tmp_path / "sheet.csv"
+    p.write_bytes(b"\xef\xbb\xbf# beads of 2026-12-13\r\nradius,depth,contact_radius\r\n"
+                  b"3,0.5244,1.958\r\n10.78,0.8495,\r\n30,1.212,10.03\r\n")
+    b = read_beads(p, units="um")
+    np.testing.assert_allclose(b.R, [3e-6, 10.78e-6, 30e-6])
+    assert np.isnan(b.a[1]) and b.line.tolist() == [3, 4, 5]
