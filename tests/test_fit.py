@@ -151,6 +151,18 @@ def test_stiff_gel_500kPa_reports_sigma_poorly_constrained(interp, surface):
     assert np.median(span_s) > 5 * np.median(span_W)
 
 
+def test_large_beads_on_the_stiff_gel_leave_sigma_unconstrained(interp, surface):
+    """R = 100-300 um on 500 kPa: surface tension takes 1-2% of the adhesion
+    energy; sigma gets only an upper bound (no value), W stays within 5%."""
+    beads, _ = beads_for(interp, 500e3, R=np.geomspace(100e-6, 300e-6, 10))
+    assert len(beads) == 10
+    r = fit_beads(beads, surface)
+    assert r.surface_share[1] < 0.03
+    assert r.status["sigma"] in ("upper bound", "unconstrained")
+    assert inside((r.prior["sigma"][0], r.profile["sigma"][1]), SIGMA_TRUE)
+    assert r.status["W"] == "constrained" and abs(r.W / W_TRUE - 1) < 0.05
+
+
 def test_coverage_of_the_95_percent_intervals_over_40_seeds(interp, surface):
     """At 85 kPa (every bead inside today's table): the true W and sigma
     lie inside the Jacobian 95% intervals for at least 35 of 40 seeds each
