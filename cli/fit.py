@@ -84,7 +84,10 @@ def fit(
             from contactst.figures.fit import plot_fit
         except ImportError as err:
             _fail(f"{err}; --plot needs the plot extra: pip install 'contactst[plot]'", 2)
-        plot_fit(results, curves, plot)
+        try:
+            plot_fit(results, curves, plot)
+        except (OSError, ValueError) as err:  # a missing directory, an unknown extension
+            _fail(f"cannot write the plot {plot}: {err}", 2)
     if as_json:
         out = _to_json(results, curves, table_path, data, units, shared, plot)
         out["failed"] = [{"gel": g, "error": str(err)} for g, err in failed]
