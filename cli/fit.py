@@ -168,6 +168,9 @@ def _human(results, table_path, data, units) -> str:
                     out.append(f"          {r.statement[k]}")
             else:
                 out.append(f"  {label}: {r.statement[k]}")
+        rlo, rhi = r.W_over_sigma_ci
+        out.append(f"  W/sigma = {r.W_over_sigma:.3g}   {pct} CI {rlo:.3g} to {rhi:.3g} "
+                   "(dimensionless)")
         out.append(f"  intervals: {r.ci_detail}")
         lo_s, hi_s = r.surface_share
         out.append(f"  surface tension takes {100 * lo_s:.0f}% to {100 * hi_s:.0f}% of the "
@@ -232,7 +235,10 @@ def _to_json(results, curves, table_path, data, units, shared, plot) -> dict:
                  for i in range(len(r.beads["R"]))]
         fits.append({
             "gels": r.gels, "mu": r.mu, "E": {g: 3 * m for g, m in r.mu.items()},
-            **params, "ci_method": r.ci_method, "ci_detail": r.ci_detail, "level": r.level,
+            **params,
+            "W_over_sigma": {"value": r.W_over_sigma, "ci": [_num(x) for x in r.W_over_sigma_ci],
+                             "unit": "dimensionless"},
+            "ci_method": r.ci_method, "ci_detail": r.ci_detail, "level": r.level,
             "n_beads": r.n_beads, "n_used": r.n_used, "n_obs": r.n_obs, "dof": r.dof,
             "scatter": r.scale, "weighted": r.weighted, "chi2": _num(r.chi2),
             "chi2_p": _num(r.chi2_p), "correlation": _num(r.correlation),

@@ -142,6 +142,8 @@ class FitResult:
     ci: dict                      # param -> (lo, hi), N/m
     ci_method: str                # "jacobian" or "bootstrap"
     ci_detail: str                # how, in words
+    W_over_sigma: float           # dimensionless; determined even in the liquid limit
+    W_over_sigma_ci: tuple
     profile: dict                 # param -> (lo, hi, reaches_lower_prior, reaches_upper_prior)
     status: dict                  # param -> "constrained", "poorly constrained", "upper bound",
     #                               "lower bound" or "unconstrained"
@@ -219,9 +221,13 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     if cov is not None:
         se = np.sqrt(np.diag(cov))
         corr = float(cov[0, 1] / (se[0] * se[1]))
+        se_ratio = float(np.sqrt(max(cov[0, 0] + cov[1, 1] - 2 * cov[0, 1], 0.0)))
     else:
-        se, corr = np.array([np.inf, np.inf]), float("nan")
+        se, corr, se_ratio = np.array([np.inf, np.inf]), float("nan"), float("inf")
     ci_ln = {k: (best[i] - q * se[i], best[i] + q * se[i]) for i, k in enumerate(PARAMS)}
+    # W/sigma: what the liquid limit determines even when W and sigma are not
+    ln_ratio = best[0] - best[1]
+    ci_ratio_ln = (ln_ratio - q * se_ratio, ln_ratio + q * se_ratio)
     ci_method = "jacobian"
     ci_detail = ("Jacobian: Wald in ln W, ln sigma, "
                  + ("normal quantile, the given uncertainties" if obs.weighted else
@@ -230,6 +236,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     if bootstrap:
         boot = _bootstrap(beads, obs, surface, mask, best, r, dof, lb, ub, bootstrap, seed, level)
         ci_ln = boot.pop("ci_ln")
+        ci_ratio_ln = boot.pop("ci_ratio_ln")
         ci_method = "bootstrap"
         ci_detail = f"bootstrap: {bootstrap} residual resamples, percentile"
     threshold = ssr + q * q * scale2
@@ -264,6 +271,8 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         ci={k: tuple(float(x) for x in np.exp(np.clip(ci_ln[k], lb[i], ub[i])))
             for i, k in enumerate(PARAMS)},
         ci_method=ci_method, ci_detail=ci_detail,
+        W_over_sigma=float(np.exp(ln_ratio)),
+        W_over_sigma_ci=tuple(float(x) for x in np.exp(ci_ratio_ln)),
         profile={k: (float(np.exp(v[0])), float(np.exp(v[1])), bool(v[2]), bool(v[3]))
                  for k, v in profile.items()},
         status=status, statement=statement, prior=prior, level=level,
@@ -637,7 +646,8 @@ def _bootstrap(b, obs, surface, mask, best, r, dof, lb, ub, n_boot, seed, level)
     th = np.array(thetas)
     lo, hi = (1 - level) / 2 * 100, (1 + level) / 2 * 100
     ci = {k: tuple(np.percentile(th[:, i], [lo, hi])) for i, k in enumerate(PARAMS)}
-    return {"ci_ln": ci, "n": n_boot, "seed": seed}
+    ci_ratio = tuple(np.percentile(th[:, 0] - th[:, 1], [lo, hi]))
+    return {"ci_ln": ci, "ci_ratio_ln": ci_ratio, "n": n_boot, "seed": seed}
 
 
 def _bead_table(b, used, code, d_fit, a_fit, rel):

@@ -163,6 +163,21 @@ def test_large_beads_on_the_stiff_gel_leave_sigma_unconstrained(interp, surface)
     assert r.status["W"] == "constrained" and abs(r.W / W_TRUE - 1) < 0.05
 
 
+def test_liquid_like_beads_determine_only_W_over_sigma(interp, surface):
+    """(W, sigma) = (20, 40) mN/m on E = 1 kPa, R = 1-5 um (s = 8 to 40):
+    surface tension takes over 95% of the adhesion energy, d/R -> W/sigma,
+    so W is reported unconstrained and sigma bounded from below only, while
+    W/sigma (printed, dimensionless) is found within 5%."""
+    beads, _ = synthetic_beads(interp, 0.020, 0.040, 1e3, np.geomspace(1e-6, 5e-6, 10),
+                               noise=NOISE, seed=1)
+    assert len(beads) >= 8  # 8 of 10 on the shipped table
+    r = fit_beads(beads, surface)
+    assert r.surface_share[0] > 0.9
+    assert r.status["W"] in ("unconstrained", "lower bound")
+    assert r.status["sigma"] in ("unconstrained", "lower bound")
+    assert abs(r.W_over_sigma / 0.5 - 1) < 0.05 and inside(r.W_over_sigma_ci, 0.5)
+
+
 def test_coverage_of_the_95_percent_intervals_over_40_seeds(interp, surface):
     """At 85 kPa (every bead inside today's table): the true W and sigma
     lie inside the Jacobian 95% intervals for at least 35 of 40 seeds each
