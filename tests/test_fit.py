@@ -243,14 +243,16 @@ def test_several_gels_each_or_shared(interp, surface):
 # ---------------------------------------------------------------- the table's reach
 
 def cut_table(src_path, path, a_max):
-    """The shipped table's marches cut at a/R = a_max: a table whose reach
-    ends inside the beads' range, whatever the shipped table reaches."""
+    """The shipped table's marches cut at a/R = a_max (by the contact line's
+    polar angle, phi <= asin(a_max), so that a table reaching past the
+    equator, where a/R falls again, is cut the same way): a table whose
+    reach ends inside the beads' range, whatever the shipped table reaches."""
     with h5py.File(src_path, "r") as src, h5py.File(path, "w") as dst:
         dst.attrs["format"] = "contactst-sweep"
         for name, g in src["marches"].items():
             if "G" not in g:
                 continue
-            keep = g["a_over_R"][()] <= a_max
+            keep = g["phi"][()] <= np.arcsin(a_max)
             h = dst.create_group(f"marches/{name}")
             h.attrs["s"] = g.attrs["s"]
             for k in ("W_over_muR", "d_over_R", "a_over_R", "phi", "G"):
