@@ -536,7 +536,7 @@ def _profile(i, best, fun, ssr, threshold, lb, ub, se):
                 cache[t] = (np.inf, xj0)
                 return np.inf
             x0 = min(scan)[1]
-        res = least_squares(f1, [x0], bounds=([lb[j]], [ub[j]]), diff_step=DIFF_STEP, xtol=1e-8,
+        res = least_squares(f1, [x0], bounds=([lb[j]], [ub[j]]), diff_step=DIFF_STEP, xtol=1e-6,
                             ftol=1e-10)
         val = 2 * res.cost - threshold if np.all(np.isfinite(res.fun)) else np.inf
         cache[t] = (val, res.x[0])
