@@ -396,7 +396,7 @@ def _margins(b, surface, theta):
 
 
 def _require(beads, used, obs, what):
-    """Enough data for two parameters and an error bar, or FitError."""
+    """Enough data for two parameters and an error bar, or BadData."""
     n_obs = int(obs.mask(used).sum())
     n_beads = int(used.sum())
     if n_obs >= MIN_OBSERVATIONS and n_beads >= MIN_BEADS:
@@ -453,8 +453,9 @@ def _codes(b, surface, theta):
 
 
 def _starts(b: Beads, lb, ub) -> list[Start]:
-    """JKR start: W from each bead's a (or d) by JKR, sigma near the
-    prior's lower end.  Liquid start: W/sigma from d/R (or a/R), s = 10."""
+    """JKR start: W from the beads' a (or d) by JKR (median), sigma = W/1000.
+    Liquid start: W/sigma from d/R (or a/R by eq 8), sigma = 10 mu R (s = 10,
+    median bead).  Both kept half a unit of ln inside the prior range."""
     with np.errstate(invalid="ignore"):
         aR = np.where(np.isfinite(b.a), b.a / b.R, np.sqrt(3 * b.d / b.R))
         W_jkr = float(np.nanmedian(8 / (9 * np.pi) * b.mu * b.R * aR ** 3))
@@ -491,14 +492,13 @@ def _multistart(b, obs, surface, starts, lb, ub, used):
 
 
 def _jacobian(fun, x, lb, ub, h=1e-3):
-    """Central differences in (ln W, ln sigma) with a step of 1e-3 (0.1%):
-    several of the bilinear grid's kinks wide would be too much, a rounding
-    error too little; one-sided at a bound."""
+    """Central differences in (ln W, ln sigma), step 1e-3: small against the
+    bilinear grid's cells (0.03 in ln W/(mu R)), so the slope is a cell's
+    (or the mean of two at a kink), large against rounding; one-sided at a
+    bound."""
     r0 = fun(x)
     J = np.empty((r0.size, x.size))
     for i in range(x.size):
-        e = np.zeros_like(x)
-        e[i] = h
         hi, lo = min(x[i] + h, ub[i]), max(x[i] - h, lb[i])
         xp, xm = x.copy(), x.copy()
         xp[i], xm[i] = hi, lo
