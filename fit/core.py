@@ -103,19 +103,23 @@ class Surface:
         _, _, code, _ = self.interp.evaluate(X, s)
         return code
 
-    def reason(self, code: int, s: float) -> str:
+    def reason(self, code: int, X: float, s: float) -> str:
+        """Why the table has no answer at W/(mu R) = X, s (a limit code)."""
         g = self.interp.grid
         j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
+        lo, hi = (float(np.exp(v)) for v in self.interp.limits(s))
+        here = f"W/(mu R) = {X:.3g} at s = sigma/(mu R) = {s:.3g}"
         if code == BEYOND_LARGEST:
-            return (f"past the largest computed contact (a/R about {g.march_a_hi[j]:.3g} at "
-                    f"s = {g.march_s[j]:g}, the table s nearest this bead's s = {s:.3g})")
+            return (f"past the largest computed contact: {here}, where the table reaches "
+                    f"W/(mu R) = {hi:.3g} (its march at s = {g.march_s[j]:g} reaches "
+                    f"a/R = {g.march_a_hi[j]:.3g})")
         if code == BELOW_SMALLEST:
-            return (f"below the smallest computed contact (a/R about {g.march_a_lo[j]:.3g}; "
-                    f"this bead's s = {s:.3g})")
+            return (f"below the smallest computed contact: {here}, where the table starts at "
+                    f"W/(mu R) = {lo:.3g} (a/R about {g.march_a_lo[j]:.3g})")
         if code == S_TOO_LARGE:
-            return f"s = sigma/(mu R) = {s:.3g} beyond the table's largest s = {g.march_s[-1]:g}"
+            return f"{here}: s beyond the table's largest s = {g.march_s[-1]:g}"
         if code == S_TOO_SMALL:
-            return f"s = sigma/(mu R) = {s:.3g} below the table's smallest s = {g.march_s[0]:g}"
+            return f"{here}: s below the table's smallest s = {g.march_s[0]:g}"
         return "inside"
 
 
@@ -260,7 +264,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     d_fit, a_fit = _model(best, beads, surface, continued=False)
     share = np.exp(best[1] - best[0]) * d_fit[used] / beads.R[used]
     excluded = [(int(beads.line[i]), str(beads.gel[i]), float(beads.R[i]),
-                 surface.reason(int(code[i]), float(np.exp(best[1]) / (beads.mu[i] * beads.R[i]))))
+                 surface.reason(int(code[i]), *_groups(beads, best, i)))
                 for i in np.flatnonzero(~used)]
     gels = list(dict.fromkeys(beads.gel.tolist()))
     mu = {g: float(beads.mu[beads.gel == g][0]) for g in gels}
@@ -410,7 +414,7 @@ def _no_consistent_set(beads, obs, surface, theta, code):
     out = np.flatnonzero(code != INSIDE)
     W, sig = np.exp(theta)
     named = "; ".join(f"R = {beads.R[i] * 1e6:.4g} um (line {beads.line[i]}): "
-                      f"{surface.reason(int(code[i]), sig / (beads.mu[i] * beads.R[i]))}"
+                      f"{surface.reason(int(code[i]), *_groups(beads, theta, i))}"
                       for i in out)
     msg = (f"no set of {MIN_BEADS} or more beads ({MIN_OBSERVATIONS} or more values) stays "
            "inside the table's reach at its own best fit, so W and sigma cannot be fitted on "
@@ -445,6 +449,13 @@ def _residuals(theta, b, obs, surface, mask):
     m = np.concatenate([d, a])[mask]
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.log(obs.y[mask] / m) / obs.u[mask]
+
+
+def _groups(b, theta, i):
+    """W/(mu R) and s of bead i at theta (dimensionless)."""
+    W, sig = np.exp(theta)
+    muR = b.mu[i] * b.R[i]
+    return float(W / muR), float(sig / muR)
 
 
 def _codes(b, surface, theta):
