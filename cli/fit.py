@@ -255,4 +255,7 @@ def _to_json(results, curves, table_path, data, units, shared, plot) -> dict:
     return {"data": str(data), "table": str(table_path), "units_in": units, "shared": shared,
             "plot": str(plot) if plot else None,
             "units": "SI: W, sigma N/m; lengths m; mu, E Pa; residuals ln(measured/fitted)",
+            "reach_codes": {"0": "inside the table", "1": "below the smallest computed contact",
+                            "2": "past the largest computed contact",
+                            "3": "s beyond the table's largest", "4": "s below the table's smallest"},
             "fits": fits}
