@@ -33,7 +33,11 @@ s = 100, 88 deg at s = 10, 71 deg at s = 1).  Near the contact line the
 gel meets the sphere at the liquid-like Young angle theta, cos theta =
 W/sigma - 1, so each rolled edge turns by 180 deg - theta against the cell
 below it (90 deg at the equator); past that the cell becomes a sliver at any
-mesh size.  Going further needs the tip region remeshed (issue 6).
+mesh size.  Going further needs the tip region remeshed (issue 6).  Where
+W/sigma > 2 near the contact line (small s) no Young angle exists, the tip
+is crack-like and rolling fails earlier than loading (71 deg at s = 1).
+Speed: each sub-state is predicted along the roll, and no deep loaded
+states are visited: at s = 10, 69 s against loading's 173 s (side by side).
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ import time
 import numpy as np
 
 from .contact import BondedSet, polar_angle, sphere_centre
-from .equilibrium import ConvergenceError, LinearContext, State, solve_state
+from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, solve_state
 from .halfspace import HalfSpace
 from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrate,
                     _seed_state, finish)
@@ -109,17 +113,32 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
         Rn = np.column_stack([R[nodes], R[nodes + n]])
         return float(np.sum(Rn * doffsets(t)))
 
+    def predict(st: State, lu: BorderedLU, t0: float, t1: float):
+        # Euler step along the path b(y, t) = 0: dy/dt = -M^-1 db/dt, with
+        # db/dt = T^T K dx/dt from a difference of residuals (dx/dt lives on
+        # the rolled nodes only).
+        dx = np.zeros(hs.n_dofs)
+        d = doffsets(t0)
+        dx[nodes], dx[nodes + n] = d[:, 0], d[:, 1]
+        eps = 1e-7
+        db = bonds.Tt @ ((hs.residual(st.x + eps * dx) - hs.residual(st.x)) / eps)
+        y = bonds.restrict(st.x, st.delta) - (t1 - t0) * lu.solve("load", db)
+        bonds.offsets[-m:] = offsets(t1)
+        return bonds.expand(y, st.x), float(y[-1])
+
     ts = np.linspace(0.0, 1.0, samples + 2)
-    rates, its, n_fact = [rate(state, 0.0)], 0, 0
-    t_now, lu = 0.0, None
+    rates, its = [rate(state, 0.0)], 0
+    lu = BorderedLU(hs, bonds, state.x, solve_kw.get("linear"))  # the new bonded set's
+    n_fact = 1
+    t_now = 0.0
     for t in ts[1:]:
         sub = [t]
         halvings = 0
         while sub:
             t_try = sub[-1]
-            bonds.offsets[-m:] = offsets(t_try)
             try:
-                st = solve_state(hs, bonds, state.x, state.delta, mode="load", load=0.0,
+                x_guess, d_guess = predict(state, lu, t_now, t_try)
+                st = solve_state(hs, bonds, x_guess, d_guess, mode="load", load=0.0,
                                  lu=lu, **solve_kw)
             except ConvergenceError:
                 halvings += 1
@@ -127,7 +146,8 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
                     raise
                 sub.append(0.5 * (t_now + t_try))
                 continue
-            state, t_now, lu = st, t_try, st.lu
+            state, t_now = st, t_try
+            lu = st.lu if st.lu is not None else lu
             its += st.iterations
             n_fact += st.factorizations
             sub.pop()
