@@ -20,17 +20,23 @@ def solve(
     q: float = typer.Option(None, "--mesh-ratio",
                             help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
                                  "the contact edge); default: the converged default."),
+    growth: str = typer.Option("loading", "--growth",
+                               help="How the contact grows: 'loading' (the paper's: push, then "
+                                    "unload at each size; stops at the equator) or 'rolling' "
+                                    "(at zero load; phi up to 170 deg allowed, the march stops "
+                                    "where a cell at the contact line would invert)."),
     stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress line on stderr."),
 ) -> None:
-    """Run the load/unload march for one s and print the equilibrium triads."""
+    """Run the march for one s and print the equilibrium triads."""
     from contactst.solver import MeshOptions, SolverOptions, rows, run_march
     from contactst.solver.equilibrium import ConvergenceError
 
     if not math.isfinite(s) or s < 0:
         raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
-    opts = SolverOptions() if q is None else SolverOptions(mesh=MeshOptions(q=q))
+    opts = SolverOptions(growth=growth) if q is None else \
+        SolverOptions(mesh=MeshOptions(q=q), growth=growth)
     progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
         result = run_march(s, phi_max, opts, progress=progress)

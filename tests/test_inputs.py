@@ -35,6 +35,12 @@ def test_cli_refuses_contact_past_equator():
     assert "phi" in result.output
 
 
+def test_cli_refuses_unknown_growth():
+    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "10", "--growth", "sliding"])
+    assert result.exit_code == 2
+    assert "growth must be one of" in result.output
+
+
 def test_failed_step_is_recorded_not_raised(monkeypatch):
     """A march that cannot go on keeps what it finished and says why."""
     import contactst.solver.march as march
