@@ -29,6 +29,12 @@ def sweep(
     a_max: float = typer.Option(None, "--a-max",
                                 help="Largest contact radius a/R of every march, <= 1 "
                                      "(1 = contact line at the equator)."),
+    phi_max: float = typer.Option(None, "--phi-max",
+                                  help="Largest contact-line polar angle, degrees, instead of "
+                                       "--a-max; past 90 (the equator) needs --growth rolling."),
+    growth: str = typer.Option(None, "--growth",
+                               help="'loading' (the paper's procedure, the default) or "
+                                    "'rolling' (contact grown at zero load)."),
     q: float = typer.Option(None, "--mesh-ratio", help="Ring ratio q of the graded mesh "
                                                        "(about ln(a_max/a_seed)/ln q contact sizes)."),
     jobs: int = typer.Option(-1, "--jobs", "-j", help="Worker processes (-1: all cores)."),
@@ -43,7 +49,7 @@ def sweep(
 ) -> None:
     """Run one march per s over a grid and store the triads in an HDF5 file.
 
-    Exit status: 0 when every grid point reached a_max, 1 when some stopped
+    Exit status: 0 when every grid point reached its reach, 1 when some stopped
     early or failed (the file records why), 2 for bad input, 130 when
     interrupted (the file keeps every finished point; run again to resume)."""
     from contactst.sweep import StoreError, parse_s_values, read_status, run_sweep
@@ -54,7 +60,8 @@ def sweep(
         spec = sweep_grid.preset(preset)
         spec = sweep_grid.with_overrides(
             spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q,
-            holdout_s=parse_s_values(holdout) if holdout else None)
+            holdout_s=parse_s_values(holdout) if holdout else None, phi_max=phi_max,
+            growth=growth)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
         if backend not in ("loky", "dask"):
@@ -90,7 +97,7 @@ def sweep(
                f"{summary.skipped} already there).")
     bad = [r for r in status if r["status"] != "complete"]
     if bad:
-        typer.echo(f"{len(bad)} march(es) did not reach a/R = {spec.a_max:g}:", err=True)
+        typer.echo(f"{len(bad)} march(es) did not reach {spec.reach()}:", err=True)
         for r in bad:
             held = " (held out)" if r["role"] == "holdout" else ""
             typer.echo(f"  s = {r['s']:g}{held}: {r['status']}, {r['n_sizes']} contact sizes; "

@@ -40,12 +40,17 @@ class SweepSpec:
               between the grid's, on a mesh shifted by half a ring
               (holdout_solver) so that their contact sizes fall between the
               table's too.
+    phi_max:  None, or the largest contact-line polar angle in degrees,
+              which then replaces a_max as the reach (past the equator,
+              phi > 90, a/R falls again and cannot say how far to go; it
+              needs solver.growth = 'rolling').
     """
 
     s_values: tuple[float, ...]
     a_max: float = 1.0
     solver: SolverOptions = field(default_factory=SolverOptions)
     holdout_s: tuple[float, ...] = ()
+    phi_max: float | None = None
 
     def __post_init__(self):
         vals = tuple(sorted({float(v) for v in self.s_values}))
@@ -62,6 +67,10 @@ class SweepSpec:
         q = self.solver.mesh.q
         if not (math.isfinite(q) and 1 < q <= 2):
             raise ValueError(f"the mesh ratio q must be in (1, 2], got {q}")
+        if self.phi_max is not None:
+            from contactst.solver.march import validate
+            validate(0.0, self.phi_max, self.solver.growth)
+            object.__setattr__(self, "phi_max", float(self.phi_max))
         if self.a_max <= self.solver.a_seed:
             raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
                              f"a_seed = {self.solver.a_seed}")
@@ -69,8 +78,17 @@ class SweepSpec:
 
     @property
     def phi_max_deg(self) -> float:
-        """Contact-line polar angle of a_max (a = R sin phi below the equator)."""
+        """The marches' largest contact-line polar angle: phi_max, or that of
+        a_max (a = R sin phi below the equator)."""
+        if self.phi_max is not None:
+            return self.phi_max
         return math.degrees(math.asin(self.a_max))
+
+    def reach(self) -> str:
+        """The reach in words, for messages."""
+        if self.phi_max is not None:
+            return f"phi = {self.phi_max:g} deg"
+        return f"a/R = {self.a_max:g}"
 
     def points(self) -> list[dict]:
         return [{"s": s} for s in self.s_values]
@@ -88,13 +106,17 @@ class SweepSpec:
 
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q
-        return int(round(math.log(self.a_max / max(self.solver.a_seed, 1e-3)) / math.log(q)))
+        a = math.sin(math.radians(min(self.phi_max_deg, 90.0)))
+        return int(round(math.log(a / max(self.solver.a_seed, 1e-3)) / math.log(q)))
 
     def as_dict(self) -> dict:
         """Everything that fixes the results (the key a resumed sweep must match)."""
-        return {"parameters": list(PARAMETERS), "s_values": list(self.s_values),
-                "a_max": self.a_max, "solver": self.solver.as_dict(),
-                "holdout_s": list(self.holdout_s)}
+        d = {"parameters": list(PARAMETERS), "s_values": list(self.s_values),
+             "a_max": self.a_max, "solver": self.solver.as_dict(),
+             "holdout_s": list(self.holdout_s)}
+        if self.phi_max is not None:  # absent in files written before it existed
+            d["phi_max"] = self.phi_max
+        return d
 
     def to_json(self) -> str:
         return json.dumps(self.as_dict(), sort_keys=True)
@@ -106,7 +128,7 @@ class SweepSpec:
         mesh = MeshOptions(**solver.pop("mesh"))
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
                    solver=SolverOptions(mesh=mesh, **solver),
-                   holdout_s=tuple(d.get("holdout_s", ())))
+                   holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"))
 
 
 def point_label(index: int, point: dict) -> str:
@@ -191,14 +213,17 @@ def parse_s_values(items: list[str]) -> tuple[float, ...]:
 
 
 def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
-                   holdout_s=None) -> SweepSpec:
+                   holdout_s=None, phi_max=None, growth=None) -> SweepSpec:
     """The spec with the command line's explicit choices put in."""
     solver = spec.solver
     if q is not None:
         solver = replace(solver, mesh=replace(solver.mesh, q=q))
+    if growth is not None:
+        solver = replace(solver, growth=growth)
     # An explicit s grid is the user's own sweep: the preset's held-out
     # marches (chosen between the preset's s values) do not carry over.
     return SweepSpec(s_values=spec.s_values if s_values is None else s_values,
                      a_max=spec.a_max if a_max is None else a_max, solver=solver,
                      holdout_s=holdout_s if holdout_s is not None else
-                     spec.holdout_s if s_values is None else ())
+                     spec.holdout_s if s_values is None else (),
+                     phi_max=spec.phi_max if phi_max is None else phi_max)

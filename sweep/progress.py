@@ -22,8 +22,10 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
         *([f"  held out (to test the query; mesh shifted by half a ring): s = "
            + ", ".join(f"{s:g}" for s in spec.holdout_s)] if spec.holdout_s else []),
         f"  contact sizes: every surface vertex from a/R = {spec.solver.a_seed:g} to "
-        f"{spec.a_max:g} (contact line up to {spec.phi_max_deg:.1f} deg), about "
-        f"{spec.contact_sizes_estimate()} per march",
+        + (f"{spec.a_max:g} (contact line up to {spec.phi_max_deg:.1f} deg)"
+           if spec.phi_max is None else f"contact-line angle phi = {spec.phi_max:g} deg")
+        + f", about {spec.contact_sizes_estimate()} per march"
+        + ("" if spec.solver.growth == "loading" else f"; grown by {spec.solver.growth}"),
         f"  mesh: ring ratio q = {m.q:g}, domain radius max(200, 50 s) R"
         if m.domain_radius is None else f"  mesh: ring ratio q = {m.q:g}, domain radius {m.domain_radius:g} R",
         f"  run on: {workers}",
