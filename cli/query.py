@@ -12,7 +12,7 @@ import typer
 
 from .app import app
 
-COLUMNS = ("d", "a", "d_over_R", "a_over_R", "W_over_muR", "W_over_sigma", "s", "regime",
+COLUMNS = ("d", "a", "d_over_R", "a_over_R", "phi_deg", "W_over_muR", "W_over_sigma", "s", "regime",
            "surface_share", "source", "error")
 HEADER_ALIASES = {
     "W": ("w", "w_ad", "work_of_adhesion"),
@@ -245,6 +245,8 @@ def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
         lines += [
             f"depth           d = {row['d']:.4g} m   (d/R = {row['d_over_R']:.4g})",
             f"contact radius  a = {row['a']:.4g} m   (a/R = {row['a_over_R']:.4g})",
+            f"contact line    at {row['phi_deg']:.4g} deg from the sphere's bottom "
+            "(polar angle; 90 = the equator)",
             f"regime: {row['regime']} (surface tension takes {100 * row['surface_share']:.0f}% "
             "of the adhesion energy, sigma d/(W R))",
             f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",

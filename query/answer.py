@@ -37,7 +37,8 @@ def check_column(field: str, values: np.ndarray) -> np.ndarray:
 def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> dict:
     """Vectorised over the inputs (SI: N/m, N/m, Pa, m).
 
-    Returns arrays d, a [m], d_over_R, a_over_R, W_over_muR, W_over_sigma
+    Returns arrays d, a [m], d_over_R, a_over_R, phi_deg (the contact line's
+    polar angle on the sphere, degrees), W_over_muR, W_over_sigma
     (inf where sigma = 0), s, regime, source ('table' or 'eqs 12-13') and
     error (None or the message) per entry.  Inputs must already be valid
     numbers (check_value)."""
@@ -70,9 +71,17 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     failed = errors != None  # noqa: E711
     d = np.where(failed, np.nan, d)
     a = np.where(failed, np.nan, a)
+    safe_d = np.where(failed, 1.0, d)
+    with np.errstate(invalid="ignore"):
+        # outside the table (extrapolated) phi follows from a on the sphere,
+        # past the equator once d > R
+        asin = np.degrees(np.arcsin(np.clip(np.where(failed, 0.0, a), 0.0, 1.0)))
+    phi = np.where(code == INSIDE, interp.contact_angle(X, s, safe_d),
+                   np.where(safe_d > 1.0, 180.0 - asin, asin))
+    phi = np.where(failed, np.nan, phi)
     share = surface_share(X, s, d)
     reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)
-    return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "W_over_muR": X,
+    return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "phi_deg": phi, "W_over_muR": X,
             "W_over_sigma": Y, "s": s, "surface_share": share, "regime": reg,
             "source": np.where(failed, None, source), "error": errors}
 

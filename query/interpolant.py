@@ -9,6 +9,9 @@ per cent of the FE in between.  The table's rows are therefore turned into
 
 which are small (|c| < 0.1) and smooth, and only those are interpolated:
 the closed forms carry the strong variation (d from 1e-4 R to R) exactly.
+The contact line's polar angle phi is interpolated the same way, as
+c_phi = ln(phi_FE / phi_flat(d_FE)) (see phi_flat): it indexes contacts
+past the equator, where a/R turns over.
 
 Coordinates.  u = ln(W/(mu R)) and v = ln(s + KAPPA a_0), where a_0 =
 (9 pi W / (8 mu R))^(1/3) is JKR's contact radius for that W (eq 1), known
@@ -76,6 +79,7 @@ class Grid:
     v: np.ndarray
     c_d: np.ndarray          # (len(u), len(v))
     c_a: np.ndarray
+    c_phi: np.ndarray        # ln(phi / phi_flat(d)): the contact line's polar angle
     march_s: np.ndarray      # the table's s values, ascending
     march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
     march_u_hi: np.ndarray   # ... and largest
@@ -92,6 +96,14 @@ def corrections(W_over_muR, s, d_over_R, a_over_R):
     return np.log(d_over_R / d12), np.log(a_over_R / style_contact_radius(d_over_R, s))
 
 
+def phi_flat(d_over_R):
+    """The contact line's polar angle (rad) if it sat at the level of the far
+    surface, R (1 - cos phi) = d: exact in the liquid limit, within a fixed
+    factor (sqrt(3/2) in JKR) otherwise, and monotonic through the equator,
+    where a/R turns over; phi is interpolated as a correction to it."""
+    return np.arccos(np.clip(1.0 - np.asarray(d_over_R, float), -1.0, 1.0))
+
+
 def build_grid(marches) -> Grid:
     """Thin-plate spline of the corrections, evaluated on the cache grid."""
     from scipy.interpolate import RBFInterpolator
@@ -100,7 +112,8 @@ def build_grid(marches) -> Grid:
         raise ValueError("a table needs marches at two s values at least to interpolate in s")
     u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
     c_d, c_a = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.a_over_R)
-    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a]),
+    c_phi = np.log(np.radians(marches.phi_deg) / phi_flat(marches.d_over_R))
+    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a, c_phi]),
                           kernel="thin_plate_spline", degree=1)
     gu = np.linspace(u.min(), u.max(), GRID_U)
     gv = np.linspace(v.min(), v.max(), GRID_V)
@@ -112,7 +125,7 @@ def build_grid(marches) -> Grid:
     a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
     a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
     return Grid(u=gu, v=gv, c_d=vals[:, 0].reshape(UU.shape), c_a=vals[:, 1].reshape(UU.shape),
-                march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
+                c_phi=vals[:, 2].reshape(UU.shape), march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
 
 
 class Interpolant:
@@ -135,6 +148,17 @@ class Interpolant:
         tu, tv = fu - i, fv - j
         return ((1 - tu) * (1 - tv) * values[i, j] + tu * (1 - tv) * values[i + 1, j]
                 + (1 - tu) * tv * values[i, j + 1] + tu * tv * values[i + 1, j + 1])
+
+    def contact_angle(self, W_over_muR, s, d_over_R):
+        """The contact line's polar angle on the sphere, degrees (0 at the
+        sphere's bottom, 90 at its equator), at table points with depth
+        d_over_R (from evaluate): the quantity that stays monotonic where
+        a/R turns over past the equator."""
+        X, s, d = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float),
+                                      np.asarray(d_over_R, float))
+        u, v = np.log(X), v_of(s, X)
+        with np.errstate(invalid="ignore"):
+            return np.degrees(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)))
 
     @property
     def s_max(self) -> float:

@@ -63,6 +63,18 @@ def test_held_out_fe_solves_within_one_percent(table, interp):
     assert err_a.max() < 0.01, (err_a.max(), held.s[inside][err_a.argmax()])
 
 
+def test_contact_angle_of_held_out_solves(table, interp):
+    """phi (the index that stays monotonic past the equator) against the
+    held-out FE marches, and against a = R sin phi on the sphere."""
+    held = read_marches(table, "holdout")
+    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
+    inside = code == INSIDE
+    phi = interp.contact_angle(held.W_over_muR[inside], held.s[inside], d[inside])
+    err = np.abs(phi / held.phi_deg[inside] - 1)
+    assert err.max() < 0.01, (err.max(), held.s[inside][err.argmax()])
+    np.testing.assert_allclose(np.sin(np.radians(phi)), a[inside], rtol=0.01)
+
+
 def test_s0_small_contacts_agree_with_jkr(interp):
     # between the table's rows (W/(mu R) spaced by q^3 there); a/R <= 0.2,
     # where the FE is within 1% of JKR in W (README, verification)
