@@ -30,8 +30,8 @@ contact sizes), so the corrections are interpolated with a thin-plate
 spline (scipy's RBFInterpolator): in two dimensions the Green's function of
 the biharmonic operator, i.e. Sandwell's biharmonic spline that the paper
 used.  It is exact at the rows.  For speed the spline is evaluated once on a
-fine regular (u, v) grid, cached on disk, and queries read a bicubic spline
-of that grid (bilinear): 1e5 queries take milliseconds.
+fine regular (u, v) grid, cached on disk, and queries read that grid
+bilinearly: 1e5 queries take milliseconds.
 
 Domain.  Each march covers u from its smallest to its largest contact; a
 query's u limits are interpolated linearly in v between the two marches
