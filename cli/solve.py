@@ -24,7 +24,8 @@ def solve(
                                help="How the contact grows: 'loading' (the paper's: push, then "
                                     "unload at each size; stops at the equator) or 'rolling' "
                                     "(at zero load; phi up to 170 deg allowed, the march stops "
-                                    "where a cell at the contact line would invert)."),
+                                    "where a cell at the contact line would invert) or 'auto' "
+                                    "(rolling from s = 5 up, loading below)."),
     stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress line on stderr."),

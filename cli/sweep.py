@@ -33,8 +33,9 @@ def sweep(
                                   help="Largest contact-line polar angle, degrees, instead of "
                                        "--a-max; past 90 (the equator) needs --growth rolling."),
     growth: str = typer.Option(None, "--growth",
-                               help="'loading' (the paper's procedure, the default) or "
-                                    "'rolling' (contact grown at zero load)."),
+                               help="'loading' (the paper's procedure, the default), "
+                                    "'rolling' (contact grown at zero load) or 'auto' "
+                                    "(rolling from s = 5 up)."),
     q: float = typer.Option(None, "--mesh-ratio", help="Ring ratio q of the graded mesh "
                                                        "(about ln(a_max/a_seed)/ln q contact sizes)."),
     jobs: int = typer.Option(-1, "--jobs", "-j", help="Worker processes (-1: all cores)."),

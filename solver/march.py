@@ -32,7 +32,8 @@ from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
 MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
-GROWTH = ("loading", "rolling")
+GROWTH = ("loading", "rolling", "auto")
+AUTO_ROLLING_FROM_S = 5.0  # growth 'auto': rolling from this s up, loading below
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,11 @@ class SolverOptions:
                   (solver/rolling.py): at zero load, each next node rolled
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
+                  'auto': rolling for s >= 5, loading below.  Measured reach
+                  (q = 1.06) loading / rolling: s = 2 82.5 / 82.0 deg, s = 5
+                  86.1 / 88.3, s = 10 88.1 / 88.0, s = 100 85.4 / 95.5; at
+                  s = 1 rolling stops at 71 deg (the tip is crack-like), and
+                  from s = 5 up it is 2-3 times faster.
     record_every: unload (and record a contact size) at every n-th surface
                   vertex only.  The contact still grows node by node; G comes
                   from a local fit over 7 recorded sizes.  At s = 1, q = 1.06,
@@ -138,6 +144,16 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
               options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact from the seed to the contact angle phi_max_deg."""
     validate(s, phi_max_deg, options.growth)
+    if options.growth == "auto":
+        from dataclasses import replace
+        rolling = s >= AUTO_ROLLING_FROM_S
+        result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
+                           replace(options, growth="rolling" if rolling else "loading"), progress)
+        result.options = result.options | {"growth": "auto"}
+        if not rolling and phi_max_deg > MAX_PHI_DEG and result.failure is None:
+            result.failure = (f"growth 'auto' grows by loading below s = {AUTO_ROLLING_FROM_S:g}, "
+                              "and loading stops at the equator (90 deg)")
+        return result
     if not (isinstance(options.record_every, int) and options.record_every >= 1):
         raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
     if options.a_seed >= 0.5:
