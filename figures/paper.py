@@ -183,4 +183,11 @@ def make_all(table: Path, out_dir: Path) -> list[Path]:
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)
+    from .equator import fig_equator, marches_past_equator
+    if marches_past_equator(Path(table)):  # only tables that reach past the equator
+        fig = fig_equator(Path(table))
+        path = out_dir / "equator.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
     return written

@@ -50,6 +50,19 @@ def test_query_answers_past_the_equator_near_the_liquid_limit(past_table):
     assert d > 1.0  # the last one is past the equator
 
 
+def test_figures_include_the_equator_crossing(past_table, tmp_path):
+    from contactst.figures.equator import equator_jump
+    from contactst.figures.paper import make_all
+
+    written = make_all(past_table, tmp_path)
+    assert tmp_path / "equator.png" in written and (tmp_path / "equator.png").stat().st_size > 10_000
+    # the jump estimate: exact for a smooth curve, and it sees a step
+    phi = np.linspace(60, 120, 31)
+    smooth = 1 + 0.01 * phi + 1e-4 * phi ** 2
+    assert abs(equator_jump(phi, smooth)) < 1e-4
+    assert abs(equator_jump(phi, smooth * np.where(phi > 90, 1.02, 1.0)) - 0.02) < 1e-3
+
+
 def test_past_the_equator_needs_rolling():
     spec = sweep_grid.preset("quick")
     with pytest.raises(ValueError, match="rolling"):

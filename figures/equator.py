@@ -1,0 +1,83 @@
+"""Through the equator: d/R, W/sigma and Gamma against the contact line's
+polar angle phi, for the marches of a sweep that pass phi = 90 deg, with the
+liquid limit and eq (12) overlaid, and the size of any jump at the equator.
+
+Past the equator a/R falls again, so everything here is plotted against phi
+(monotonic along a march).  Every axis is dimensionless."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from contactst.theory import style_depth
+
+
+def marches_past_equator(table: Path, margin_deg: float = 5.0) -> list[dict]:
+    """The table's marches whose contact line passes 90 + margin deg (s > 0)."""
+    out = []
+    with h5py.File(table, "r") as f:
+        for g in f.get("marches", {}).values():
+            if "G" not in g or float(g.attrs["s"]) <= 0:
+                continue
+            phi = np.degrees(g["phi"][()])
+            if phi.max() < 90.0 + margin_deg:
+                continue
+            m = {k: g[k][()] for k in ("phi", "a_over_R", "d_over_R", "G", "Gamma")}
+            ok = np.isfinite(m["G"]) & np.isfinite(m["d_over_R"])
+            m = {k: v[ok] for k, v in m.items()}
+            m["phi_deg"] = np.degrees(m["phi"])
+            m["s"] = float(g.attrs["s"])
+            out.append(m)
+    return sorted(out, key=lambda m: m["s"])
+
+
+def equator_jump(phi_deg: np.ndarray, y: np.ndarray, window_deg: float = 20.0,
+                 gap_deg: float = 2.0) -> float:
+    """Relative jump of y at phi = 90 deg: quadratic fits of ln y in phi on
+    either side (points within window_deg of the equator, none within
+    gap_deg), extrapolated to 90 deg, and their difference.  NaN when a side
+    has fewer than 4 points."""
+    left = (phi_deg > 90 - window_deg) & (phi_deg < 90 - gap_deg)
+    right = (phi_deg > 90 + gap_deg) & (phi_deg < 90 + window_deg)
+    if left.sum() < 4 or right.sum() < 4:
+        return float("nan")
+    fl = np.polyval(np.polyfit(phi_deg[left], np.log(y[left]), 2), 90.0)
+    fr = np.polyval(np.polyfit(phi_deg[right], np.log(y[right]), 2), 90.0)
+    return float(np.exp(fr - fl) - 1)
+
+
+def fig_equator(table: Path):
+    """d/R, W/sigma and Gamma/(sigma R^2) against phi for the marches that
+    pass the equator (a ValueError if none does)."""
+    from .paper import _plt
+
+    marches = marches_past_equator(Path(table))
+    if not marches:
+        raise ValueError(f"{table} has no march past the equator (phi > 95 deg)")
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for m in marches:
+        s, phi = m["s"], m["phi_deg"]
+        jumps = [equator_jump(phi, m[k]) for k in ("d_over_R", "G", "Gamma")]
+        label = f"s = {s:g}" + ("" if np.isnan(jumps[1]) else
+                                f" (jump at 90°: G {100 * jumps[1]:+.2f}%)")
+        line, = axes[0].plot(phi, m["d_over_R"], "o", ms=3, label=label)
+        axes[0].plot(phi, style_depth(m["G"], s), "-", lw=0.8, color=line.get_color())
+        axes[1].plot(phi, m["G"] / s, "o", ms=3, color=line.get_color())
+        axes[2].plot(phi, m["Gamma"] / s, "o", ms=3, color=line.get_color())
+    phi_t = np.linspace(0, 170, 200)
+    axes[0].plot(phi_t, 1 - np.cos(np.radians(phi_t)), "k--", lw=1,
+                 label="liquid: d/R = 1 − cos φ")
+    axes[1].plot(phi_t, 1 - np.cos(np.radians(phi_t)), "k--", lw=1, label="liquid: W/σ = d/R")
+    for ax, ylabel in zip(axes, ("d/R (lines: eq 12 at the FE W)", "W/σ = G/s",
+                                 "Γ/(σR²)")):
+        ax.axvline(90, color="0.6", lw=0.8)
+        ax.set(xlabel="contact line's polar angle φ (deg; 90 = equator)", ylabel=ylabel)
+    axes[0].legend(fontsize=7)
+    axes[1].legend(fontsize=7)
+    fig.suptitle("Through the equator (grey line, φ = 90°); the legend gives the jump of G there")
+    fig.tight_layout()
+    return fig
