@@ -2,7 +2,19 @@
 
 from __future__ import annotations
 
+from enum import Enum
+
 import typer
+
+
+class Growth(str, Enum):
+    """How a march grows the contact (SolverOptions.growth); an Enum so the
+    command line refuses anything else with exit 2 before any work."""
+
+    loading = "loading"
+    rolling = "rolling"
+    auto = "auto"
+
 
 app = typer.Typer(
     help="Adhesive contact of a rigid sphere on a soft solid with surface tension "

@@ -15,8 +15,9 @@ def figures(
     out_dir: Path = typer.Option(Path("docs/figures"), "--out", help="Directory for the PNGs."),
 ) -> None:
     """The paper's figures (3a, 3b, 4a, 4b-d, 6) and a regime map as PNGs, with
-    the closed-form theories overlaid, and, for a table whose marches pass the
-    equator, d/R, W/sigma and Gamma through it (needs pip install 'contactst[plot]')."""
+    the closed-form theories overlaid, and, for a table whose marches pass
+    phi = 95 deg, d/R, W/sigma and Gamma through the equator (needs pip install
+    'contactst[plot]')."""
     from contactst.query.table import shipped_table
 
     try:

@@ -8,7 +8,7 @@ import math
 
 import typer
 
-from .app import app
+from .app import Growth, app
 
 
 @app.command()
@@ -16,11 +16,12 @@ def solve(
     s: float = typer.Option(..., "--s", help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000."),
     phi_max: float = typer.Option(90.0, "--phi-max",
                                   help="Largest contact-line polar angle on the sphere, degrees "
-                                       "(90 = contact line at the equator, a/R = 1)."),
+                                       "(90 = contact line at the equator, a/R = 1; past 90 "
+                                       "needs --growth rolling or auto)."),
     q: float = typer.Option(None, "--mesh-ratio",
                             help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
                                  "the contact edge); default: the converged default."),
-    growth: str = typer.Option("loading", "--growth",
+    growth: Growth = typer.Option(Growth.loading, "--growth",
                                help="How the contact grows: 'loading' (the paper's: push, then "
                                     "unload at each size; stops at the equator) or 'rolling' "
                                     "(at zero load; phi up to 170 deg allowed, the march stops "
@@ -36,8 +37,8 @@ def solve(
 
     if not math.isfinite(s) or s < 0:
         raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
-    opts = SolverOptions(growth=growth) if q is None else \
-        SolverOptions(mesh=MeshOptions(q=q), growth=growth)
+    opts = SolverOptions(growth=growth.value) if q is None else \
+        SolverOptions(mesh=MeshOptions(q=q), growth=growth.value)
     progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
         result = run_march(s, phi_max, opts, progress=progress)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from .app import app
+from .app import Growth, app
 
 
 @app.command()
@@ -32,7 +32,7 @@ def sweep(
     phi_max: float = typer.Option(None, "--phi-max",
                                   help="Largest contact-line polar angle, degrees, instead of "
                                        "--a-max; past 90 (the equator) needs --growth rolling."),
-    growth: str = typer.Option(None, "--growth",
+    growth: Growth = typer.Option(None, "--growth",
                                help="'loading' (the paper's procedure, the default), "
                                     "'rolling' (contact grown at zero load) or 'auto' "
                                     "(rolling from s = 5 up)."),
@@ -62,7 +62,7 @@ def sweep(
         spec = sweep_grid.with_overrides(
             spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q,
             holdout_s=parse_s_values(holdout) if holdout else None, phi_max=phi_max,
-            growth=growth)
+            growth=None if growth is None else growth.value)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
         if backend not in ("loky", "dask"):

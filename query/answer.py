@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Interpolant,
-                          regime, surface_share, v_limits)
+                          phi_flat, regime, surface_share, v_limits)
 
 FIELDS = ("W", "sigma", "mu", "R")
 FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
@@ -62,7 +62,10 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     for i in np.flatnonzero((code != INSIDE) & ~unusable) if not extrapolate else []:
         errors.flat[i] = _limit_message(int(code.flat[i]), float(nearest.flat[i]), float(X.flat[i]),
                                         float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp)
-    engulfed = (Y >= ENGULFED) & (sigma > 0) & ~unusable
+    # Inside the table the FE found the equilibrium (elasticity carries part
+    # of the energy, so W/sigma can exceed 2 at small s); only the closed
+    # forms outside it are refused past engulfment.
+    engulfed = (Y >= ENGULFED) & (sigma > 0) & ~unusable & (code != INSIDE)
     bad = (engulfed | ~np.isfinite(a)) & (errors == None)  # noqa: E711 - elementwise
     for i in np.flatnonzero(bad):
         errors.flat[i] = (f"no equilibrium: W/sigma = {Y.flat[i]:.4g} >= 2, where a liquid would "
@@ -72,12 +75,10 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     d = np.where(failed, np.nan, d)
     a = np.where(failed, np.nan, a)
     safe_d = np.where(failed, 1.0, d)
-    with np.errstate(invalid="ignore"):
-        # outside the table (extrapolated) phi follows from a on the sphere,
-        # past the equator once d > R
-        asin = np.degrees(np.arcsin(np.clip(np.where(failed, 0.0, a), 0.0, 1.0)))
+    # Outside the table (extrapolated) phi is phi_flat(d) uncorrected, as d
+    # and a are eqs 12-13 uncorrected there: exact in the liquid limit.
     phi = np.where(code == INSIDE, interp.contact_angle(X, s, safe_d),
-                   np.where(safe_d > 1.0, 180.0 - asin, asin))
+                   np.degrees(phi_flat(safe_d)))
     phi = np.where(failed, np.nan, phi)
     share = surface_share(X, s, d)
     reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)

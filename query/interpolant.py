@@ -124,8 +124,9 @@ def build_grid(marches) -> Grid:
     hi = np.array([u[marches.s == s].max() for s in s_list])
     a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
     a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
-    return Grid(u=gu, v=gv, c_d=vals[:, 0].reshape(UU.shape), c_a=vals[:, 1].reshape(UU.shape),
-                c_phi=vals[:, 2].reshape(UU.shape), march_s=s_list, march_u_lo=lo, march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
+    c_d, c_a, c_phi = (vals[:, k].reshape(UU.shape) for k in range(3))
+    return Grid(u=gu, v=gv, c_d=c_d, c_a=c_a, c_phi=c_phi, march_s=s_list, march_u_lo=lo,
+                march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
 
 
 class Interpolant:

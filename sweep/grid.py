@@ -67,8 +67,10 @@ class SweepSpec:
         q = self.solver.mesh.q
         if not (math.isfinite(q) and 1 < q <= 2):
             raise ValueError(f"the mesh ratio q must be in (1, 2], got {q}")
+        from contactst.solver.march import GROWTH, validate
+        if self.solver.growth not in GROWTH:
+            raise ValueError(f"growth must be one of {GROWTH}, got {self.solver.growth!r}")
         if self.phi_max is not None:
-            from contactst.solver.march import validate
             validate(0.0, self.phi_max, self.solver.growth)
             object.__setattr__(self, "phi_max", float(self.phi_max))
         if self.a_max <= self.solver.a_seed:
@@ -106,8 +108,13 @@ class SweepSpec:
 
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q
-        a = math.sin(math.radians(min(self.phi_max_deg, 90.0)))
-        return int(round(math.log(a / max(self.solver.a_seed, 1e-3)) / math.log(q)))
+        # the surface vertices are spaced geometrically in their reference
+        # radius r0, which keeps growing past the equator; r0 = 2 sin(phi/2)
+        # (the flat disc with the cap's area) is a rough count, for the
+        # progress line: 82 sizes at s = 1 to the equator, 85 estimated
+        phi = math.radians(self.phi_max_deg)
+        r0 = 2 * math.sin(phi / 2)
+        return int(round(math.log(r0 / max(self.solver.a_seed, 1e-3)) / math.log(q)))
 
     def as_dict(self) -> dict:
         """Everything that fixes the results (the key a resumed sweep must match)."""
@@ -215,6 +222,8 @@ def parse_s_values(items: list[str]) -> tuple[float, ...]:
 def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
                    holdout_s=None, phi_max=None, growth=None) -> SweepSpec:
     """The spec with the command line's explicit choices put in."""
+    if a_max is not None and phi_max is not None:
+        raise ValueError("give --a-max or --phi-max, not both")
     solver = spec.solver
     if q is not None:
         solver = replace(solver, mesh=replace(solver.mesh, q=q))
@@ -226,4 +235,5 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
                      a_max=spec.a_max if a_max is None else a_max, solver=solver,
                      holdout_s=holdout_s if holdout_s is not None else
                      spec.holdout_s if s_values is None else (),
-                     phi_max=spec.phi_max if phi_max is None else phi_max)
+                     phi_max=phi_max if phi_max is not None else
+                     None if a_max is not None else spec.phi_max)

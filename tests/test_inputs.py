@@ -36,9 +36,12 @@ def test_cli_refuses_contact_past_equator():
 
 
 def test_cli_refuses_unknown_growth():
-    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "10", "--growth", "sliding"])
-    assert result.exit_code == 2
-    assert "growth must be one of" in result.output
+    for cmd in (["solve", "--s", "1", "--phi-max", "10"],
+                ["sweep", "--preset", "quick", "--s", "1", "-o", "never-written.h5"]):
+        result = CliRunner().invoke(app, cmd + ["--growth", "sliding"])
+        assert result.exit_code == 2 and "--growth" in result.output
+    import os
+    assert not os.path.exists("never-written.h5")
 
 
 def test_failed_step_is_recorded_not_raised(monkeypatch):

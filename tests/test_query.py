@@ -63,6 +63,19 @@ def test_held_out_fe_solves_within_one_percent(table, interp):
     assert err_a.max() < 0.01, (err_a.max(), held.s[inside][err_a.argmax()])
 
 
+def test_table_rows_past_liquid_engulfment_are_answered(table, interp):
+    """At small s elasticity carries part of the adhesion energy, so the FE
+    has equilibria with W/sigma >= 2 (where a liquid would engulf the
+    sphere); inside the table those are answered, not refused."""
+    m = read_marches(table)
+    rows = (m.s > 0) & (m.W_over_muR / np.where(m.s > 0, m.s, 1) >= 2.0)
+    assert rows.sum() >= 5
+    mu, R = 1e3, 1e-5
+    res = answer(m.W_over_muR[rows] * mu * R, m.s[rows] * mu * R, mu, R, interp)
+    assert all(e is None for e in res["error"])
+    np.testing.assert_allclose(res["d_over_R"], m.d_over_R[rows], rtol=1e-3)
+
+
 def test_contact_angle_of_held_out_solves(table, interp):
     """phi (the index that stays monotonic past the equator) against the
     held-out FE marches, and against a = R sin phi on the sphere."""

@@ -49,7 +49,7 @@ def test_s0_reaches_a07_on_the_graded_mesh():
     # Below r = 0.35 R the graded mesh is the uniform one: the same answers.
     u = march(0.0, 35.0)
     n = np.count_nonzero(u.a_over_R < 0.3)
-    np.testing.assert_allclose(r.G[:n], u.G[:n], rtol=1e-3)
+    np.testing.assert_allclose(r.G[:n], u.G[:n], rtol=1e-5)
 
 
 @pytest.mark.parametrize("s", [50.0, 100.0])
