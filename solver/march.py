@@ -59,6 +59,12 @@ class SolverOptions:
                   (solver/rolling.py): at zero load, each next node rolled
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
+    roll_path:    'rolling' only (experiments of benchmarks/past_equator/):
+                  'rigid' (the default) rotates the segment rigidly about the
+                  contact line; 'chord' moves its nodes on straight lines from
+                  where they are to where the rigid roll lands them (same end
+                  state, another path of equilibria).
+    roll_edges:   'rolling' only: surface edges rolled together per step (1).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -69,6 +75,8 @@ class SolverOptions:
     profile_radius: float = 4.0
     linear_solver: str = "auto"
     growth: str = "loading"
+    roll_path: str = "rigid"
+    roll_edges: int = 1
 
     def as_dict(self) -> dict:
         d = asdict(self)

@@ -45,6 +45,15 @@ class MeshOptions:
               ends the march (at a/R = 0.59 for q = 1.06); larger cells
               where the contact is large reach further, and a smooth
               change of q keeps G smooth.
+    diagonal: how each ring-by-angle cell is split into two triangles
+              (an experiment of benchmarks/past_equator/, issue 6).
+              'uniform' (the default): the diagonal from (ring i, angle j)
+              to (i + 1, j + 1) everywhere; 'flipped': the other diagonal;
+              'unionjack': alternating in a checkerboard, so diagonals meet
+              in fours (every other surface vertex is the apex of a fan of
+              four cells); 'alternate_rings': alternating ring by ring.
+    diagonal_rows: if set, only the top `diagonal_rows` angular rows (at the
+              surface) use `diagonal`, the rest stays 'uniform'.
     """
 
     q: float = 1.06
@@ -56,6 +65,8 @@ class MeshOptions:
     q_outer: float | None = None
     grade_start: float = 0.35
     grade_end: float = 0.9
+    diagonal: str = "uniform"
+    diagonal_rows: int | None = None
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -112,6 +123,24 @@ def surface_angles(opts: MeshOptions) -> np.ndarray:
     return theta * (0.5 * np.pi / theta[-1])
 
 
+def cell_orientation(opts: MeshOptions, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
+    """True where cell (ring ii, angle jj) takes the other diagonal."""
+    kind = opts.diagonal
+    if kind == "uniform":
+        other = np.zeros(ii.shape, dtype=bool)
+    elif kind == "flipped":
+        other = np.ones(ii.shape, dtype=bool)
+    elif kind == "unionjack":
+        other = (ii + jj) % 2 == 1
+    elif kind == "alternate_rings":
+        other = ii % 2 == 1
+    else:
+        raise ValueError(f"unknown diagonal pattern {kind!r}")
+    if opts.diagonal_rows is not None:
+        other &= jj < opts.diagonal_rows
+    return other
+
+
 def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     """Points (2, N) and triangles (3, M) of the graded half-space mesh, plus
     the indices of the nodes on the far boundary."""
@@ -141,6 +170,10 @@ def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     # One diagonal direction everywhere keeps every ring a copy of the last.
     lower = np.vstack([node(ii, jj), node(ii + 1, jj), node(ii + 1, jj + 1)])
     upper = np.vstack([node(ii, jj), node(ii + 1, jj + 1), node(ii, jj + 1)])
+    other = cell_orientation(opts, ii, jj)
+    lower[:, other] = np.vstack([node(ii, jj), node(ii + 1, jj), node(ii, jj + 1)])[:, other]
+    upper[:, other] = np.vstack([node(ii + 1, jj), node(ii + 1, jj + 1),
+                                 node(ii, jj + 1)])[:, other]
     tri = np.hstack([fan, lower, upper])
 
     # Counter-clockwise orientation in the (r, z) plane.

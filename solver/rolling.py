@@ -43,8 +43,16 @@ from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrat
 def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
     """Signed rotation alpha of the segment v (from the contact point b on the
     unit sphere, centre at the origin) about b that puts b + R(alpha) v on
-    the sphere: the root of |b + R v|^2 = 1, i.e. b . R(alpha) v = -|v|^2/2,
-    nearest to alpha = 0."""
+    the sphere *ahead of* the contact line (at a larger polar angle than b):
+    the root of |b + R v|^2 = 1, i.e. b . R(alpha) v = -|v|^2/2, whose landed
+    chord points from b in the direction of increasing polar angle.
+
+    The other root lands the segment behind the contact line, folded back
+    over the bonded part through the gel.  Past the equator it is the one
+    nearer to alpha = 0 (at phi = 97 deg, s = 100, the free surface leaves
+    horizontally: ahead is +103 deg, behind -89 deg); taking the nearer
+    root there inverted the cells under the segment, which is what stopped
+    the march at 94-98 deg before (benchmarks/past_equator/)."""
     lv = np.hypot(*v)
     if lv >= 2.0:
         raise ConvergenceError("the next node is farther than the sphere's diameter from the "
@@ -52,9 +60,9 @@ def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
     beta_b = np.arctan2(b[1], b[0])
     beta_v = np.arctan2(v[1], v[0])
     target = np.arccos(-0.5 * lv)  # the angle between b and R v once on the sphere
-    cands = np.array([beta_b + target, beta_b - target])
-    alphas = (cands - beta_v + np.pi) % (2 * np.pi) - np.pi
-    return float(alphas[np.argmin(np.abs(alphas))])
+    # Polar angle grows counter-clockwise in the (r, z) plane on the r > 0
+    # side, so the chord to a point ahead is b's direction turned by +target.
+    return float((beta_b + target - beta_v + np.pi) % (2 * np.pi) - np.pi)
 
 
 def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
@@ -63,7 +71,7 @@ def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
 
 
 def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samples: int,
-          solve_kw: dict, max_halvings: int = 6):
+          solve_kw: dict, max_halvings: int = 6, path: str = "rigid"):
     """Bond `nodes` (a surface edge's mid-side node and its far vertex, or one
     node) and roll them onto the sphere at zero load, as one rigid segment
     about the contact line, until the last lies on the sphere.  Rolling them
@@ -83,10 +91,14 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
     lift[-1] = 0.0
 
     def offsets(t):
+        if path == "chord":  # straight from where the nodes are to where they land
+            return (1 - t) * (b + v) + t * u1 * (1.0 + lift)[:, None]
         u = b + _rot(t * alpha, v.T).T
         return u * (1.0 + t * lift)[:, None]
 
     def doffsets(t):
+        if path == "chord":
+            return u1 * (1.0 + lift)[:, None] - (b + v)
         u = b + _rot(t * alpha, v.T).T
         du = alpha * _rot(t * alpha + 0.5 * np.pi, v.T).T
         return du * (1.0 + t * lift)[:, None] + u * lift[:, None]
@@ -154,10 +166,12 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
         # surface nodes alternate vertex, mid-side, vertex, ...).
-        group = nodes[k:k + 2] if nodes[k] >= n_vertices else nodes[k:k + 1]
+        width = 2 * options.roll_edges
+        group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
         node = group[-1]
         try:
-            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw)
+            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
+                                          path=options.roll_path)
             _check_no_penetration(hs, state, nodes[k + group.size:])
         except ConvergenceError as err:
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"

@@ -62,3 +62,19 @@ def test_growth_is_checked():
         run_march(1.0, 30.0, SolverOptions(growth="sliding"))
     with pytest.raises(ValueError, match="rolling"):
         run_march(1.0, 120.0, SolverOptions())  # loading stops at the equator
+
+
+def test_roll_angle_lands_ahead_of_the_contact_line_past_the_equator():
+    # phi = 97 deg, the free surface leaving horizontally (s = 100): the
+    # root nearer to zero (-89 deg) would fold the segment back through the
+    # gel onto the bonded part; the roll must land it at a larger polar angle.
+    from contactst.solver.contact import polar_angle
+    for phi_deg in (30.0, 97.0, 140.0):
+        phi = np.radians(phi_deg)
+        b = np.array([np.sin(phi), -np.cos(phi)])
+        for v in (np.array([0.2, 0.0]), np.array([0.1, -0.05]), np.array([0.05, 0.05])):
+            alpha = roll_angle(b, v)
+            c, s = np.cos(alpha), np.sin(alpha)
+            landed = b + np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+            assert abs(np.hypot(*landed) - 1) < 1e-12
+            assert polar_angle(landed) > phi
