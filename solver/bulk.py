@@ -29,6 +29,7 @@ class Bulk:
         self.mu = mu
         ub = Basis(mesh, ElementTriP2(), intorder=QUADRATURE_ORDER)
         pb = Basis(mesh, ElementTriP1(), intorder=QUADRATURE_ORDER)
+        self.ub, self.pb = ub, pb  # kept for field transfer (Basis.probes)
         self.n_nodes = ub.N
         self.n_vertices = pb.N
         self.n_dofs = 2 * ub.N + pb.N

@@ -44,7 +44,12 @@ class MeshOptions:
               K/sqrt(h) ~ a^(3/2)/sqrt((q - 1) a), and that cell's inversion
               ends the march (at a/R = 0.59 for q = 1.06); larger cells
               where the contact is large reach further, and a smooth
-              change of q keeps G smooth.
+              change of q keeps G smooth.  q_outer < q refines instead:
+              past the equator the contact line's reference radius grows
+              slowly (r ~ 1.4 R at 90 deg, ~2 R at 150 deg at s = 100)
+              while phi grows fast, so one edge of ratio q covers many
+              degrees there; the surface cells are then (q - 1)/(q_outer - 1)
+              times longer in depth than wide.
     diagonal: how each ring-by-angle cell is split into two triangles
               (an experiment of benchmarks/past_equator/, issue 6).
               'uniform' (the default): the diagonal from (ring i, angle j)
@@ -54,6 +59,10 @@ class MeshOptions:
               four cells); 'alternate_rings': alternating ring by ring.
     diagonal_rows: if set, only the top `diagonal_rows` angular rows (at the
               surface) use `diagonal`, the rest stays 'uniform'.
+    fan_r:    None, or (r0, r1): the fans of cells around the top-surface
+              vertices with r0 <= r <= r1 are bisected `fan_levels` times
+              (solver/refine.py: angular resolution at future contact
+              lines, an experiment for issue 6).
     """
 
     q: float = 1.06
@@ -67,6 +76,8 @@ class MeshOptions:
     grade_end: float = 0.9
     diagonal: str = "uniform"
     diagonal_rows: int | None = None
+    fan_r: tuple[float, float] | None = None
+    fan_levels: int = 1
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -89,8 +100,8 @@ def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
         rho = list(opts.r_inner * opts.q ** np.arange(n_fine + 1))
         ratio = opts.q
     else:
-        if not opts.q_outer >= opts.q:
-            raise ValueError(f"q_outer must be >= q, got {opts.q_outer} < {opts.q}")
+        if not opts.q_outer > 1.0:
+            raise ValueError(f"q_outer must be > 1, got {opts.q_outer}")
         if not 0 < opts.grade_start < opts.grade_end:
             raise ValueError("need 0 < grade_start < grade_end")
         rho = [opts.r_inner]
@@ -183,4 +194,9 @@ def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     tri[1, flip], tri[2, flip] = tri[2, flip].copy(), tri[1, flip].copy()
 
     far_nodes = node(rho.size - 1, np.arange(m + 1))
+    if opts.fan_r is not None:
+        from .refine import bisect_fans, surface_vertices_between
+        for _ in range(opts.fan_levels):
+            points, tri = bisect_fans(points, tri,
+                                      surface_vertices_between(points, *opts.fan_r))
     return points, tri, far_nodes, L

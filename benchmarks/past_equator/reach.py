@@ -23,7 +23,7 @@ from contactst.solver import MeshOptions, SolverOptions, run_march
 
 
 def summary(r) -> dict:
-    out = dict(s=r.s, phi_deg=float(np.degrees(r.phi[-1])), n=int(r.phi.size),
+    out = dict(s=r.s, G_noise_max=float(np.nanmax(r.G_noise)) if r.phi.size >= 7 else None, phi_deg=float(np.degrees(r.phi[-1])), n=int(r.phi.size),
                failure=r.failure, wall=round(r.wall_time, 1),
                work_vs_energy=float(np.max(np.abs(r.gamma_work[r.a_over_R > 0.05]
                                                    / r.gamma_energy[r.a_over_R > 0.05] - 1))))
@@ -46,6 +46,7 @@ def main():
     ap.add_argument("--mesh", nargs="*", default=[], help="extra MeshOptions key=value")
     ap.add_argument("--solver", nargs="*", default=[], help="extra SolverOptions key=value")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--save", default=None, help="prefix of .npz files with each run's arrays")
     args = ap.parse_args()
 
     def parse(kv):
@@ -67,6 +68,10 @@ def main():
             r = run_march(s, args.phi_max, opts)
             row = dict(q=q, mesh=parse(args.mesh), solver=parse(args.solver)) | summary(r)
             print(json.dumps(row), flush=True)
+            if args.save:
+                np.savez(f"{args.save}-s{s:g}-q{q:g}.npz", phi=r.phi, a=r.a_over_R, d=r.d_over_R,
+                         d_raw=r.d_raw, G=r.G, G_noise=r.G_noise, ge=r.gamma_energy,
+                         gw=r.gamma_work, area=r.area, s=r.s)
             rows.append(row)
     if args.out:
         with open(args.out, "w") as f:

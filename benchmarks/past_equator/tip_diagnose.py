@@ -40,7 +40,7 @@ def main():
     extra = {k: json.loads(v) if v[:1] in "0123456789-[{tfn" else v
              for k, v in (i.split("=", 1) for i in args.mesh)}
     rolling._roll = _keep
-    r = run_march(args.s, 150.0, SolverOptions(mesh=MeshOptions(q=args.q, **extra),
+    r = run_march(args.s, 170.0, SolverOptions(mesh=MeshOptions(q=args.q, **extra),
                                                 growth="rolling"))
     print("reach", np.degrees(r.phi[-1]), r.failure)
     hs, st = kept["hs"], kept["state"]
