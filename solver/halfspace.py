@@ -22,10 +22,16 @@ from .surface import Surface
 
 
 class HalfSpace:
-    def __init__(self, s: float, mesh_options: MeshOptions = MeshOptions()):
+    def __init__(self, s: float, mesh_options: MeshOptions = MeshOptions(), arrays=None):
+        """`arrays`: None (the graded mesh of mesh_options), or (points, tri,
+        far_vertices, L) of another mesh of the same domain (a refinement,
+        solver/refine.py)."""
         self.s = float(s)
         self.mesh_options = mesh_options
-        points, tri, far_vertices, self.domain_radius = graded_halfspace(mesh_options, s)
+        if arrays is None:
+            arrays = graded_halfspace(mesh_options, s)
+        points, tri, far_vertices, self.domain_radius = arrays
+        self.far_vertices = far_vertices
         self.mesh = MeshTri(np.ascontiguousarray(points), np.ascontiguousarray(tri))
         self.bulk = Bulk(self.mesh)
         self.n_nodes = self.bulk.n_nodes

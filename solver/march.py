@@ -65,6 +65,12 @@ class SolverOptions:
                   where they are to where the rigid roll lands them (same end
                   state, another path of equilibria).
     roll_edges:   'rolling' only: surface edges rolled together per step (1).
+    refine_max:   'rolling' only: when a roll fails (an element nearly
+                  inverted, or no convergence), go back to the last
+                  equilibrium, red-refine the cells at the next surface
+                  vertices (solver/refine.py), transfer the state and try
+                  again, up to refine_max times per contact step; then stop
+                  with the reason.  0 (the default): stop at once.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -77,6 +83,7 @@ class SolverOptions:
     growth: str = "loading"
     roll_path: str = "rigid"
     roll_edges: int = 1
+    refine_max: int = 0
 
     def as_dict(self) -> dict:
         d = asdict(self)

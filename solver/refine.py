@@ -46,6 +46,21 @@ def bisect_fans(points: np.ndarray, tri: np.ndarray, vertices) -> tuple[np.ndarr
         for i, j in zip(a, b):
             if not (points[1, i] == 0.0 and points[1, j] == 0.0):  # never split the surface
                 marked.add((min(i, j), max(i, j)))
+    return split_edges(points, tri, marked)
+
+
+def refine_cells(points: np.ndarray, tri: np.ndarray, cells) -> tuple[np.ndarray, np.ndarray]:
+    """Red refinement of `cells` (every edge halved, the top surface's too),
+    closed conformingly by green/blue splits of their neighbours."""
+    t = tri.T[np.atleast_1d(cells)]
+    marked = {(min(c[k], c[(k + 1) % 3]), max(c[k], c[(k + 1) % 3])) for c in t for k in range(3)}
+    return split_edges(points, tri, marked)
+
+
+def split_edges(points: np.ndarray, tri: np.ndarray, marked: set) -> tuple[np.ndarray, np.ndarray]:
+    """Halve the `marked` edges (pairs (i, j), i < j) and split every cell
+    with 1, 2 or 3 halved edges into 2, 3 or 4 (no further propagation)."""
+    t = tri.T
     mid = {}
     new_pts = [points]
     n = points.shape[1]
@@ -54,6 +69,8 @@ def bisect_fans(points: np.ndarray, tri: np.ndarray, vertices) -> tuple[np.ndarr
         p = 0.5 * (points[:, e[0]] + points[:, e[1]])
         if points[0, e[0]] == 0.0 and points[0, e[1]] == 0.0:
             p[0] = 0.0  # exactly on the axis
+        if points[1, e[0]] == 0.0 and points[1, e[1]] == 0.0:
+            p[1] = 0.0  # exactly on the top surface
         new_pts.append(p[:, None])
     P = np.hstack(new_pts)
     out = []
@@ -94,3 +111,24 @@ def bisect_fans(points: np.ndarray, tri: np.ndarray, vertices) -> tuple[np.ndarr
 def surface_vertices_between(points: np.ndarray, r0: float, r1: float) -> np.ndarray:
     """Indices of the top-surface vertices with r0 <= r <= r1."""
     return np.nonzero((points[1] == 0.0) & (points[0] >= r0) & (points[0] <= r1))[0]
+
+
+def transfer(hs_old, x_old: np.ndarray, hs_new) -> np.ndarray:
+    """The state x_old of hs_old interpolated at the nodes of hs_new (exact
+    when hs_new's mesh is a refinement of hs_old's: nested P2/P1 spaces)."""
+    b_old = hs_old.bulk
+    n2, n2n = b_old.n_nodes, hs_new.bulk.n_nodes
+    Pu = b_old.ub.probes(hs_new.X).tocsr()
+    Pp = b_old.pb.probes(hs_new.mesh.p).tocsr()
+    x = np.empty(hs_new.n_dofs)
+    x[:n2n] = Pu @ x_old[:n2]
+    x[n2n:2 * n2n] = Pu @ x_old[n2:2 * n2]
+    x[2 * n2n:] = Pp @ x_old[2 * n2:]
+    x[hs_new.fixed_dofs] = 0.0  # axis (u_r) and far arc: exactly zero
+    return x
+
+
+def node_map(X_old: np.ndarray, X_new: np.ndarray, nodes_old: np.ndarray) -> np.ndarray:
+    """Indices in X_new of the nodes `nodes_old` of X_old (same coordinates)."""
+    key = {(float(a), float(b)): i for i, (a, b) in enumerate(X_new.T)}
+    return np.array([key[(float(X_old[0, n]), float(X_old[1, n]))] for n in nodes_old], dtype=int)

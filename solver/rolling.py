@@ -38,6 +38,7 @@ from .equilibrium import ConvergenceError, LinearContext, State, solve_state
 from .halfspace import HalfSpace
 from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrate,
                     _seed_state, finish)
+from .refine import node_map, refine_cells, transfer
 
 
 def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
@@ -139,6 +140,41 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
     return state, work, its, n_fact
 
 
+def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
+                  options: SolverOptions, solve_kw: dict):
+    """Red-refine the cells that touch the next surface vertices `ahead`
+    (with the top-surface edges: the rolled edges get shorter), transfer the
+    last equilibrium and re-solve it at zero load on the refined mesh."""
+    n_vertices = hs.mesh.p.shape[1]
+    verts = ahead[ahead < n_vertices]
+    cells = np.nonzero(np.isin(hs.mesh.t, verts).any(axis=0))[0]
+    points, tri = refine_cells(hs.mesh.p, hs.mesh.t, cells)
+    new = HalfSpace(hs.s, hs.mesh_options,
+                    arrays=(points, tri, hs.far_vertices, hs.domain_radius))
+    x = transfer(hs, state.x, new)
+    bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
+    bonds.bond(node_map(hs.X, new.X, saved[0]), saved[1])
+    linear = LinearContext(new, options.linear_solver)
+    kw = dict(solve_kw, linear=linear)
+    e_old = hs.energy(state.x)
+    e_transfer = new.energy(bonds.expand(bonds.restrict(x, state.delta), x))
+    j_transfer = float(new.bulk.min_jacobian(x))
+    if j_transfer < kw.get("min_jacobian", 0.05):
+        # The old state was inverted between its quadrature points: the
+        # guard there did not see it.  Say so.
+        raise ConvergenceError(f"the last accepted state has min J = {j_transfer:.3f} between "
+                               f"its quadrature points (seen on the refined mesh)")
+    st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
+    entry = dict(min_J_transfer=j_transfer, cells=int(cells.size), n_dofs=int(new.n_dofs), energy_old=e_old,
+                 energy_transfer=e_transfer, energy_new=hs_energy(new, st.x),
+                 min_J=float(new.bulk.min_jacobian(st.x)), X_old=hs.X)
+    return new, bonds, st, linear, entry
+
+
+def hs_energy(hs: HalfSpace, x: np.ndarray) -> float:
+    return float(hs.energy(x))
+
+
 def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                       options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact at zero load from the seed to the contact angle phi_max_deg."""
@@ -163,19 +199,47 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                                "pr", "pz", "it", "nf")}
     failure = None
     phi_max = np.radians(phi_max_deg)
+    remesh_log = []  # one entry per refinement (solver/refine.py)
+    tries = 0        # refinements at the current contact step
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
         # surface nodes alternate vertex, mid-side, vertex, ...).
         width = 2 * options.roll_edges
         group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
         node = group[-1]
+        saved = (bonds.nodes.copy(), bonds.offsets.copy())
         try:
-            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
-                                          path=options.roll_path)
-            _check_no_penetration(hs, state, nodes[k + group.size:])
+            new_state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
+                                              path=options.roll_path)
+            _check_no_penetration(hs, new_state, nodes[k + group.size:])
         except ConvergenceError as err:
+            if tries < options.refine_max:
+                # Never invert silently, never stop without trying: go back to
+                # the last equilibrium (before this roll), refine the cells
+                # around the next surface vertices, transfer the state
+                # (exactly: nested spaces), re-solve and roll again.
+                tries += 1
+                try:
+                    hs, bonds, state, linear, entry = _refine_ahead(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                except ConvergenceError as err2:
+                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
+                               f"refinement {tries} failed: {err2}")
+                    break
+                solve_kw = dict(solve_kw, linear=linear)
+                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+                             reason=str(err))
+                remesh_log.append(entry)
+                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
+                nodes = hs.surface_nodes
+                n_vertices = hs.mesh.p.shape[1]
+                continue
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
+            if tries:
+                failure += f" (after {tries} refinements at this step)"
             break
+        state = new_state
+        tries = 0
         work += w
         carry_its, carry_fact = its, n_fact
         phi = polar_angle(bonds.offsets[-1])
@@ -199,4 +263,6 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         rec["nf"].append(carry_fact)
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
-    return finish(hs, s, options, rec, failure, t_start)
+    result = finish(hs, s, options, rec, failure, t_start)
+    result.remesh_log = remesh_log
+    return result

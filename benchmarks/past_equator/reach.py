@@ -27,6 +27,9 @@ def summary(r) -> dict:
                failure=r.failure, wall=round(r.wall_time, 1),
                work_vs_energy=float(np.max(np.abs(r.gamma_work[r.a_over_R > 0.05]
                                                    / r.gamma_energy[r.a_over_R > 0.05] - 1))))
+    if r.s > 0 and r.phi.size >= 7:
+        out["W_over_sigma_last"] = float(r.G[-1] / r.s)
+        out["W_over_muR_last"] = float(r.G[-1])
     if r.s >= 50:
         ws = r.W_over_sigma
         sel = np.isfinite(ws) & (ws <= 1.8) & (r.phi > np.radians(10))
@@ -67,6 +70,14 @@ def main():
             opts = SolverOptions(mesh=mesh, growth="rolling", **parse(args.solver))
             r = run_march(s, args.phi_max, opts)
             row = dict(q=q, mesh=parse(args.mesh), solver=parse(args.solver)) | summary(r)
+            log = getattr(r, "remesh_log", [])
+            row["refinements"] = len(log)
+            if log:
+                row["remesh_transfer_rel"] = max(abs(e["energy_transfer"] / e["energy_old"] - 1)
+                                                 for e in log)
+                row["remesh_jump_sum"] = float(sum(e["energy_new"] - e["energy_old"] for e in log))
+                row["remesh_jump_rel_to_final"] = row["remesh_jump_sum"] / float(r.gamma_energy[-1])
+                row["remesh_phi"] = [round(e["phi_deg"], 1) for e in log]
             print(json.dumps(row), flush=True)
             if args.save:
                 np.savez(f"{args.save}-s{s:g}-q{q:g}.npz", phi=r.phi, a=r.a_over_R, d=r.d_over_R,
