@@ -98,6 +98,26 @@ class Bulk:
         H, _ = self.fields(x)
         return float(1.0 + neohooke.volume_change(H).min())
 
+    def nodal_jacobian(self, x: np.ndarray) -> np.ndarray:
+        """In-plane det(dx/dX) (E, 6) at the six P2 nodes of every cell.
+
+        The guard in solve_state looks at J at the quadrature points only; a
+        P2 cell can fold at a corner while its quadrature points are fine.
+        At the nodes J is the in-plane determinant times the hoop stretch
+        x_r / X_r, which is positive wherever the cell is not folded, so the
+        in-plane factor is the one to watch."""
+        if not hasattr(self, "_dphi_nodes"):
+            from skfem import Basis, ElementTriP2
+            ref = np.array([[0.0, 1.0, 0.0, 0.5, 0.5, 0.0], [0.0, 0.0, 1.0, 0.0, 0.5, 0.5]])
+            nb = Basis(self.ub.mesh, ElementTriP2(), quadrature=(ref, np.full(6, 1 / 12)))
+            self._dphi_nodes = np.array([b[0].grad for b in nb.basis])  # (6, 2, E, 6)
+            self._nodes_dofs = nb.element_dofs
+        d = self._dphi_nodes
+        ur = x[self._nodes_dofs]                      # (6, E)
+        uz = x[self._nodes_dofs + self.n_nodes]
+        g = lambda u, i: np.einsum("ae,aeq->eq", u, d[:, i])
+        return (1 + g(ur, 0)) * (1 + g(uz, 1)) - g(ur, 1) * g(uz, 0)
+
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)
         P = neohooke.stress(H, q, self.mu) * self.dV           # (5, E, Q)

@@ -71,6 +71,8 @@ class SolverOptions:
                   vertices (solver/refine.py), transfer the state and try
                   again, up to refine_max times per contact step; then stop
                   with the reason.  0 (the default): stop at once.
+    admissible:   'rolling' only: Newton's line search rejects iterates
+                  that fold a cell (min J <= 0 at a quadrature point).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -84,6 +86,7 @@ class SolverOptions:
     roll_path: str = "rigid"
     roll_edges: int = 1
     refine_max: int = 0
+    admissible: bool = False
 
     def as_dict(self) -> dict:
         d = asdict(self)

@@ -113,17 +113,40 @@ def surface_vertices_between(points: np.ndarray, r0: float, r1: float) -> np.nda
     return np.nonzero((points[1] == 0.0) & (points[0] >= r0) & (points[0] <= r1))[0]
 
 
+def _evaluate_in_parents(basis, values: np.ndarray, pts: np.ndarray, parents: np.ndarray):
+    """The old finite element function `values` of `basis` at the points
+    `pts` (2, M), each evaluated in the given old cell (no point location at
+    the points themselves: they may lie on the boundary)."""
+    local = basis.mapping.invF(pts[:, :, None], tind=parents)
+    out = np.zeros(pts.shape[1])
+    for k in range(basis.Nbfun):
+        phi = basis.elem.gbasis(basis.mapping, local, k, tind=parents)[0]
+        out += np.asarray(phi).reshape(-1) * values[basis.element_dofs[k, parents]]
+    return out
+
+
 def transfer(hs_old, x_old: np.ndarray, hs_new) -> np.ndarray:
     """The state x_old of hs_old interpolated at the nodes of hs_new (exact
-    when hs_new's mesh is a refinement of hs_old's: nested P2/P1 spaces)."""
-    b_old = hs_old.bulk
-    n2, n2n = b_old.n_nodes, hs_new.bulk.n_nodes
-    Pu = b_old.ub.probes(hs_new.X).tocsr()
-    Pp = b_old.pb.probes(hs_new.mesh.p).tocsr()
+    when hs_new's mesh is a refinement of hs_old's: nested P2/P1 spaces).
+
+    Each new cell is located in the old mesh by its centroid (strictly
+    inside its parent), and its nodes are evaluated in that parent."""
+    b_old, b_new = hs_old.bulk, hs_new.bulk
+    n2, n2n = b_old.n_nodes, b_new.n_nodes
+    mesh_new = hs_new.mesh
+    centroids = mesh_new.p[:, mesh_new.t].mean(axis=1)          # (2, E)
+    parents = hs_old.mesh.element_finder()(*centroids)
+    ed = b_new.ub.element_dofs                                   # (6, E)
+    pts = hs_new.X[:, ed].reshape(2, -1)
+    par = np.tile(parents, ed.shape[0])
     x = np.empty(hs_new.n_dofs)
-    x[:n2n] = Pu @ x_old[:n2]
-    x[n2n:2 * n2n] = Pu @ x_old[n2:2 * n2]
-    x[2 * n2n:] = Pp @ x_old[2 * n2:]
+    for comp in range(2):
+        vals = _evaluate_in_parents(b_old.ub, x_old[comp * n2:(comp + 1) * n2], pts, par)
+        x[comp * n2n + ed.ravel()] = vals
+    pd = b_new.pb.element_dofs                                   # (3, E)
+    vals = _evaluate_in_parents(b_old.pb, x_old[2 * n2:], mesh_new.p[:, pd].reshape(2, -1),
+                                np.tile(parents, pd.shape[0]))
+    x[2 * n2n + pd.ravel()] = vals
     x[hs_new.fixed_dofs] = 0.0  # axis (u_r) and far arc: exactly zero
     return x
 

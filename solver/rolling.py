@@ -189,7 +189,8 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     profile_nodes = nodes[Xr <= options.profile_radius]
     n_vertices = hs.mesh.p.shape[1]
     linear = LinearContext(hs, options.linear_solver)
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear,
+                    admissible=options.admissible)
     ns = max(options.unload_samples, 1)
 
     start = _seed_state(hs, bonds, nodes[k], solve_kw)
@@ -200,6 +201,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     failure = None
     phi_max = np.radians(phi_max_deg)
     remesh_log = []  # one entry per refinement (solver/refine.py)
+    quality = []     # per recorded state: min J at quadrature points, min in-plane J at nodes
     tries = 0        # refinements at the current contact step
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
@@ -259,10 +261,13 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         rec["up"].append(np.zeros(ns + 2))
         rec["pr"].append(pr[:, 0])
         rec["pz"].append(pr[:, 1])
+        quality.append((float(hs.bulk.min_jacobian(state.x)),
+                        float(hs.bulk.nodal_jacobian(state.x).min())))
         rec["it"].append(carry_its)
         rec["nf"].append(carry_fact)
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
     result = finish(hs, s, options, rec, failure, t_start)
     result.remesh_log = remesh_log
+    result.quality = np.asarray(quality).reshape(-1, 2)
     return result

@@ -70,6 +70,10 @@ def main():
             opts = SolverOptions(mesh=mesh, growth="rolling", **parse(args.solver))
             r = run_march(s, args.phi_max, opts)
             row = dict(q=q, mesh=parse(args.mesh), solver=parse(args.solver)) | summary(r)
+            qual = getattr(r, "quality", None)
+            if qual is not None and qual.size:
+                row["min_J_quad"] = float(qual[:, 0].min())
+                row["min_J_nodes_inplane"] = float(qual[:, 1].min())
             log = getattr(r, "remesh_log", [])
             row["refinements"] = len(log)
             if log:
@@ -82,7 +86,9 @@ def main():
             if args.save:
                 np.savez(f"{args.save}-s{s:g}-q{q:g}.npz", phi=r.phi, a=r.a_over_R, d=r.d_over_R,
                          d_raw=r.d_raw, G=r.G, G_noise=r.G_noise, ge=r.gamma_energy,
-                         gw=r.gamma_work, area=r.area, s=r.s)
+                         gw=r.gamma_work, area=r.area, s=r.s,
+                         quality=getattr(r, "quality", np.zeros((0, 2))),
+                         remesh_phi=np.array([e["phi_deg"] for e in getattr(r, "remesh_log", [])]))
             rows.append(row)
     if args.out:
         with open(args.out, "w") as f:
