@@ -118,6 +118,14 @@ class Bulk:
         g = lambda u, i: np.einsum("ae,aeq->eq", u, d[:, i])
         return (1 + g(ur, 0)) * (1 + g(uz, 1)) - g(ur, 1) * g(uz, 0)
 
+    def min_nodal_jacobian(self, x: np.ndarray) -> float:
+        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r."""
+        Jp = self.nodal_jacobian(x)
+        X_r = self.node_coords[0, self._nodes_dofs].T           # (E, 6)
+        u_r = x[self._nodes_dofs].T
+        off = X_r > 0
+        return float(np.min(Jp[off] * (1 + u_r[off] / X_r[off])))
+
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)
         P = neohooke.stress(H, q, self.mu) * self.dV           # (5, E, Q)

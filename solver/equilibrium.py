@@ -294,7 +294,8 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
                 mode: str, node: int | None = None, delta: float | None = None,
                 load: float = 0.0, lu: BorderedLU | None = None, xtol: float = 1e-10,
                 max_iter: int = 40, min_jacobian: float = 0.05,
-                linear: LinearContext | None = None, admissible: bool = False) -> State:
+                linear: LinearContext | None = None, admissible: bool = False,
+                nodal_guard: bool = False) -> State:
     """Equilibrium state from the initial guess (x0, delta0).
 
     `lu`, a factorisation for the same bonded set at a nearby state, is used
@@ -345,6 +346,8 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
         y, x, b, P, row, merit = y_try, x_try, b_try, P_try, row_try, merit_try
         if small:
             jmin = hs.bulk.min_jacobian(x)
+            if nodal_guard:
+                jmin = min(jmin, hs.bulk.min_nodal_jacobian(x))
             if jmin < min_jacobian:
                 raise ConvergenceError(f"elements nearly inverted (min J = {jmin:.3f})")
             return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,

@@ -71,8 +71,13 @@ class SolverOptions:
                   vertices (solver/refine.py), transfer the state and try
                   again, up to refine_max times per contact step; then stop
                   with the reason.  0 (the default): stop at once.
+    max_edge:     'rolling' only, with refine_max > 0: before a roll, refine
+                  the same way while the edge to be rolled is longer than
+                  max_edge R in the current configuration.
     admissible:   'rolling' only: Newton's line search rejects iterates
                   that fold a cell (min J <= 0 at a quadrature point).
+    nodal_guard:  'rolling' only: a state is accepted only if J >= 0.05 at
+                  the P2 nodes too, not only at the quadrature points.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -86,7 +91,9 @@ class SolverOptions:
     roll_path: str = "rigid"
     roll_edges: int = 1
     refine_max: int = 0
+    max_edge: float | None = None
     admissible: bool = False
+    nodal_guard: bool = False
 
     def as_dict(self) -> dict:
         d = asdict(self)

@@ -190,7 +190,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     n_vertices = hs.mesh.p.shape[1]
     linear = LinearContext(hs, options.linear_solver)
     solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear,
-                    admissible=options.admissible)
+                    admissible=options.admissible, nodal_guard=options.nodal_guard)
     ns = max(options.unload_samples, 1)
 
     start = _seed_state(hs, bonds, nodes[k], solve_kw)
@@ -201,7 +201,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     failure = None
     phi_max = np.radians(phi_max_deg)
     remesh_log = []  # one entry per refinement (solver/refine.py)
-    quality = []     # per recorded state: min J at quadrature points, min in-plane J at nodes
+    quality = []     # per recorded state: min J at the quadrature points, at the P2 nodes
     tries = 0        # refinements at the current contact step
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
@@ -210,6 +210,28 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
         node = group[-1]
         saved = (bonds.nodes.copy(), bonds.offsets.copy())
+        if options.max_edge is not None and tries < options.refine_max:
+            ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
+            if np.hypot(*(ends[1] - ends[0])) > options.max_edge:
+                # The next edge is long where it is now (the free surface
+                # ahead of the contact line is stretched several-fold past
+                # the equator): refine before rolling it.
+                tries += 1
+                try:
+                    hs, bonds, state, linear, entry = _refine_ahead(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                except ConvergenceError as err2:
+                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): "
+                               f"refinement of a long edge failed: {err2}")
+                    break
+                solve_kw = dict(solve_kw, linear=linear)
+                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+                             reason=f"edge longer than {options.max_edge} R")
+                remesh_log.append(entry)
+                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
+                nodes = hs.surface_nodes
+                n_vertices = hs.mesh.p.shape[1]
+                continue
         try:
             new_state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
                                               path=options.roll_path)
@@ -262,7 +284,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         rec["pr"].append(pr[:, 0])
         rec["pz"].append(pr[:, 1])
         quality.append((float(hs.bulk.min_jacobian(state.x)),
-                        float(hs.bulk.nodal_jacobian(state.x).min())))
+                        float(hs.bulk.min_nodal_jacobian(state.x))))
         rec["it"].append(carry_its)
         rec["nf"].append(carry_fact)
         if progress is not None:

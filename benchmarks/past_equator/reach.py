@@ -73,7 +73,7 @@ def main():
             qual = getattr(r, "quality", None)
             if qual is not None and qual.size:
                 row["min_J_quad"] = float(qual[:, 0].min())
-                row["min_J_nodes_inplane"] = float(qual[:, 1].min())
+                row["min_J_nodes"] = float(qual[:, 1].min())
             log = getattr(r, "remesh_log", [])
             row["refinements"] = len(log)
             if log:
