@@ -347,7 +347,10 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
         if small:
             jmin = hs.bulk.min_jacobian(x)
             if nodal_guard:
-                jmin = min(jmin, hs.bulk.min_nodal_jacobian(x))
+                jnode = hs.bulk.min_nodal_jacobian(x)
+                if jnode <= 0.0:
+                    raise ConvergenceError(f"a cell is folded at a node (J = {jnode:.3f} there, "
+                                           f"min J = {jmin:.3f} at the quadrature points)")
             if jmin < min_jacobian:
                 raise ConvergenceError(f"elements nearly inverted (min J = {jmin:.3f})")
             return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,

@@ -76,8 +76,9 @@ class SolverOptions:
                   max_edge R in the current configuration.
     admissible:   'rolling' only: Newton's line search rejects iterates
                   that fold a cell (min J <= 0 at a quadrature point).
-    nodal_guard:  'rolling' only: a state is accepted only if J >= 0.05 at
-                  the P2 nodes too, not only at the quadrature points.
+    nodal_guard:  'rolling' only: a state is accepted only if J > 0 at the
+                  P2 nodes too (no folded corner), besides J >= 0.05 at the
+                  quadrature points.
     """
 
     mesh: MeshOptions = MeshOptions()
