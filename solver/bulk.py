@@ -29,6 +29,7 @@ class Bulk:
         self.mu = mu
         ub = Basis(mesh, ElementTriP2(), intorder=QUADRATURE_ORDER)
         pb = Basis(mesh, ElementTriP1(), intorder=QUADRATURE_ORDER)
+        self.ub, self.pb = ub, pb  # kept for field transfer (Basis.probes)
         self.n_nodes = ub.N
         self.n_vertices = pb.N
         self.n_dofs = 2 * ub.N + pb.N
@@ -96,6 +97,34 @@ class Bulk:
     def min_jacobian(self, x: np.ndarray) -> float:
         H, _ = self.fields(x)
         return float(1.0 + neohooke.volume_change(H).min())
+
+    def nodal_jacobian(self, x: np.ndarray) -> np.ndarray:
+        """In-plane det(dx/dX) (E, 6) at the six P2 nodes of every cell.
+
+        The guard in solve_state looks at J at the quadrature points only; a
+        P2 cell can fold at a corner while its quadrature points are fine.
+        At the nodes J is the in-plane determinant times the hoop stretch
+        x_r / X_r, which is positive wherever the cell is not folded, so the
+        in-plane factor is the one to watch."""
+        if not hasattr(self, "_dphi_nodes"):
+            from skfem import Basis, ElementTriP2
+            ref = np.array([[0.0, 1.0, 0.0, 0.5, 0.5, 0.0], [0.0, 0.0, 1.0, 0.0, 0.5, 0.5]])
+            nb = Basis(self.ub.mesh, ElementTriP2(), quadrature=(ref, np.full(6, 1 / 12)))
+            self._dphi_nodes = np.array([b[0].grad for b in nb.basis])  # (6, 2, E, 6)
+            self._nodes_dofs = nb.element_dofs
+        d = self._dphi_nodes
+        ur = x[self._nodes_dofs]                      # (6, E)
+        uz = x[self._nodes_dofs + self.n_nodes]
+        g = lambda u, i: np.einsum("ae,aeq->eq", u, d[:, i])
+        return (1 + g(ur, 0)) * (1 + g(uz, 1)) - g(ur, 1) * g(uz, 0)
+
+    def min_nodal_jacobian(self, x: np.ndarray) -> float:
+        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r."""
+        Jp = self.nodal_jacobian(x)
+        X_r = self.node_coords[0, self._nodes_dofs].T           # (E, 6)
+        u_r = x[self._nodes_dofs].T
+        off = X_r > 0
+        return float(np.min(Jp[off] * (1 + u_r[off] / X_r[off])))
 
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)

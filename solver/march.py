@@ -72,6 +72,26 @@ class SolverOptions:
                   a/R = 0.6, but d by up to 0.5% near the equator (where ln d
                   curves fast in ln A), for 35% fewer Newton iterations and
                   30% fewer factorisations.
+    roll_path:    'rolling' only (experiments of benchmarks/past_equator/):
+                  'rigid' (the default) rotates the segment rigidly about the
+                  contact line; 'chord' moves its nodes on straight lines from
+                  where they are to where the rigid roll lands them (same end
+                  state, another path of equilibria).
+    roll_edges:   'rolling' only: surface edges rolled together per step (1).
+    refine_max:   'rolling' only: when a roll fails (an element nearly
+                  inverted, or no convergence), go back to the last
+                  equilibrium, red-refine the cells at the next surface
+                  vertices (solver/refine.py), transfer the state and try
+                  again, up to refine_max times per contact step; then stop
+                  with the reason.  0 (the default): stop at once.
+    max_edge:     'rolling' only, with refine_max > 0: before a roll, refine
+                  the same way while the edge to be rolled is longer than
+                  max_edge R in the current configuration.
+    admissible:   'rolling' only: Newton's line search rejects iterates
+                  that fold a cell (min J <= 0 at a quadrature point).
+    nodal_guard:  'rolling' only: a state is accepted only if J > 0 at the
+                  P2 nodes too (no folded corner), besides J >= 0.05 at the
+                  quadrature points.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -83,6 +103,12 @@ class SolverOptions:
     linear_solver: str = "auto"
     growth: str = "loading"
     record_every: int = 1
+    roll_path: str = "rigid"
+    roll_edges: int = 1
+    refine_max: int = 0
+    max_edge: float | None = None
+    admissible: bool = False
+    nodal_guard: bool = False
 
     def as_dict(self) -> dict:
         d = asdict(self)

@@ -51,13 +51,22 @@ from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, sol
 from .halfspace import HalfSpace
 from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrate,
                     _seed_state, finish)
+from .refine import node_map, refine_cells, transfer
 
 
 def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
     """Signed rotation alpha of the segment v (from the contact point b on the
     unit sphere, centre at the origin) about b that puts b + R(alpha) v on
-    the sphere: the root of |b + R v|^2 = 1, i.e. b . R(alpha) v = -|v|^2/2,
-    nearest to alpha = 0."""
+    the sphere *ahead of* the contact line (at a larger polar angle than b):
+    the root of |b + R v|^2 = 1, i.e. b . R(alpha) v = -|v|^2/2, whose landed
+    chord points from b in the direction of increasing polar angle.
+
+    The other root lands the segment behind the contact line, folded back
+    over the bonded part through the gel.  Past the equator it is the one
+    nearer to alpha = 0 (at phi = 97 deg, s = 100, the free surface leaves
+    horizontally: ahead is +103 deg, behind -89 deg); taking the nearer
+    root there inverted the cells under the segment, which is what stopped
+    the march at 94-98 deg before (benchmarks/past_equator/)."""
     lv = np.hypot(*v)
     if lv >= 2.0:
         raise ConvergenceError("the next node is farther than the sphere's diameter from the "
@@ -65,9 +74,9 @@ def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
     beta_b = np.arctan2(b[1], b[0])
     beta_v = np.arctan2(v[1], v[0])
     target = np.arccos(-0.5 * lv)  # the angle between b and R v once on the sphere
-    cands = np.array([beta_b + target, beta_b - target])
-    alphas = (cands - beta_v + np.pi) % (2 * np.pi) - np.pi
-    return float(alphas[np.argmin(np.abs(alphas))])
+    # Polar angle grows counter-clockwise in the (r, z) plane on the r > 0
+    # side, so the chord to a point ahead is b's direction turned by +target.
+    return float((beta_b + target - beta_v + np.pi) % (2 * np.pi) - np.pi)
 
 
 def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
@@ -76,7 +85,7 @@ def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
 
 
 def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samples: int,
-          solve_kw: dict, max_halvings: int = 6):
+          solve_kw: dict, max_halvings: int = 6, path: str = "rigid"):
     """Bond `nodes` (a surface edge's mid-side node and its far vertex, or one
     node) and roll them onto the sphere at zero load, as one rigid segment
     about the contact line, until the last lies on the sphere.  Rolling them
@@ -96,10 +105,14 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
     lift[-1] = 0.0
 
     def offsets(t):
+        if path == "chord":  # straight from where the nodes are to where they land
+            return (1 - t) * (b + v) + t * u1 * (1.0 + lift)[:, None]
         u = b + _rot(t * alpha, v.T).T
         return u * (1.0 + t * lift)[:, None]
 
     def doffsets(t):
+        if path == "chord":
+            return u1 * (1.0 + lift)[:, None] - (b + v)
         u = b + _rot(t * alpha, v.T).T
         du = alpha * _rot(t * alpha + 0.5 * np.pi, v.T).T
         return du * (1.0 + t * lift)[:, None] + u * lift[:, None]
@@ -156,6 +169,41 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
     return state, work, its, n_fact
 
 
+def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
+                  options: SolverOptions, solve_kw: dict):
+    """Red-refine the cells that touch the next surface vertices `ahead`
+    (with the top-surface edges: the rolled edges get shorter), transfer the
+    last equilibrium and re-solve it at zero load on the refined mesh."""
+    n_vertices = hs.mesh.p.shape[1]
+    verts = ahead[ahead < n_vertices]
+    cells = np.nonzero(np.isin(hs.mesh.t, verts).any(axis=0))[0]
+    points, tri = refine_cells(hs.mesh.p, hs.mesh.t, cells)
+    new = HalfSpace(hs.s, hs.mesh_options,
+                    arrays=(points, tri, hs.far_vertices, hs.domain_radius))
+    x = transfer(hs, state.x, new)
+    bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
+    bonds.bond(node_map(hs.X, new.X, saved[0]), saved[1])
+    linear = LinearContext(new, options.linear_solver)
+    kw = dict(solve_kw, linear=linear)
+    e_old = hs.energy(state.x)
+    e_transfer = new.energy(bonds.expand(bonds.restrict(x, state.delta), x))
+    j_transfer = float(new.bulk.min_jacobian(x))
+    if j_transfer < kw.get("min_jacobian", 0.05):
+        # The old state was inverted between its quadrature points: the
+        # guard there did not see it.  Say so.
+        raise ConvergenceError(f"the last accepted state has min J = {j_transfer:.3f} between "
+                               f"its quadrature points (seen on the refined mesh)")
+    st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
+    entry = dict(min_J_transfer=j_transfer, cells=int(cells.size), n_dofs=int(new.n_dofs), energy_old=e_old,
+                 energy_transfer=e_transfer, energy_new=hs_energy(new, st.x),
+                 min_J=float(new.bulk.min_jacobian(st.x)), X_old=hs.X)
+    return new, bonds, st, linear, entry
+
+
+def hs_energy(hs: HalfSpace, x: np.ndarray) -> float:
+    return float(hs.energy(x))
+
+
 def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                       options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact at zero load from the seed to the contact angle phi_max_deg."""
@@ -170,7 +218,8 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     profile_nodes = nodes[Xr <= options.profile_radius]
     n_vertices = hs.mesh.p.shape[1]
     linear = LinearContext(hs, options.linear_solver)
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear,
+                    admissible=options.admissible, nodal_guard=options.nodal_guard)
     ns = max(options.unload_samples, 1)
 
     start = _seed_state(hs, bonds, nodes[k], solve_kw)
@@ -180,17 +229,70 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                                "pr", "pz", "it", "nf")}
     failure = None
     phi_max = np.radians(phi_max_deg)
+    remesh_log = []  # one entry per refinement (solver/refine.py)
+    quality = []     # per recorded state: min J at the quadrature points, at the P2 nodes
+    tries = 0        # refinements at the current contact step
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
         # surface nodes alternate vertex, mid-side, vertex, ...).
-        group = nodes[k:k + 2] if nodes[k] >= n_vertices else nodes[k:k + 1]
+        width = 2 * options.roll_edges
+        group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
         node = group[-1]
+        saved = (bonds.nodes.copy(), bonds.offsets.copy())
+        if options.max_edge is not None and tries < options.refine_max:
+            ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
+            if np.hypot(*(ends[1] - ends[0])) > options.max_edge:
+                # The next edge is long where it is now (the free surface
+                # ahead of the contact line is stretched several-fold past
+                # the equator): refine before rolling it.
+                tries += 1
+                try:
+                    hs, bonds, state, linear, entry = _refine_ahead(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                except ConvergenceError as err2:
+                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): "
+                               f"refinement of a long edge failed: {err2}")
+                    break
+                solve_kw = dict(solve_kw, linear=linear)
+                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+                             reason=f"edge longer than {options.max_edge} R")
+                remesh_log.append(entry)
+                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
+                nodes = hs.surface_nodes
+                n_vertices = hs.mesh.p.shape[1]
+                continue
         try:
-            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw)
-            _check_no_penetration(hs, state, nodes[k + group.size:])
+            new_state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
+                                              path=options.roll_path)
+            _check_no_penetration(hs, new_state, nodes[k + group.size:])
         except ConvergenceError as err:
+            if tries < options.refine_max:
+                # Never invert silently, never stop without trying: go back to
+                # the last equilibrium (before this roll), refine the cells
+                # around the next surface vertices, transfer the state
+                # (exactly: nested spaces), re-solve and roll again.
+                tries += 1
+                try:
+                    hs, bonds, state, linear, entry = _refine_ahead(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                except ConvergenceError as err2:
+                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
+                               f"refinement {tries} failed: {err2}")
+                    break
+                solve_kw = dict(solve_kw, linear=linear)
+                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+                             reason=str(err))
+                remesh_log.append(entry)
+                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
+                nodes = hs.surface_nodes
+                n_vertices = hs.mesh.p.shape[1]
+                continue
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
+            if tries:
+                failure += f" (after {tries} refinements at this step)"
             break
+        state = new_state
+        tries = 0
         work += w
         carry_its, carry_fact = its, n_fact
         phi = polar_angle(bonds.offsets[-1])
@@ -210,8 +312,13 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         rec["up"].append(np.zeros(ns + 2))
         rec["pr"].append(pr[:, 0])
         rec["pz"].append(pr[:, 1])
+        quality.append((float(hs.bulk.min_jacobian(state.x)),
+                        float(hs.bulk.min_nodal_jacobian(state.x))))
         rec["it"].append(carry_its)
         rec["nf"].append(carry_fact)
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
-    return finish(hs, s, options, rec, failure, t_start)
+    result = finish(hs, s, options, rec, failure, t_start)
+    result.remesh_log = remesh_log
+    result.quality = np.asarray(quality).reshape(-1, 2)
+    return result
