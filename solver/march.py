@@ -60,11 +60,13 @@ class SolverOptions:
                   (solver/rolling.py): at zero load, each next node rolled
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
-                  'auto': rolling for s >= 5, loading below.  Measured reach
-                  (q = 1.06) loading / rolling: s = 2 82.5 / 82.0 deg, s = 5
-                  86.1 / 88.3, s = 10 88.1 / 88.0, s = 100 85.4 / 95.5; at
-                  s = 1 rolling stops at 71 deg (the tip is crack-like), and
-                  from s = 5 up it is 2-3 times faster.
+                  'auto': rolling for s >= 5, loading below.  Reach on the
+                  default mesh, loading / rolling: s = 1 89.7 / 91.4 deg,
+                  s = 2 82.5 / 98.1, s = 5 86.1 / 118.0, s = 10 88.1 / 130.8,
+                  s = 100 85.4 / 145.6; rolling takes 21-33 s a march.  Below
+                  s = 5 the two differ more than the mesh error near the
+                  equator (s = 1: d vs eq 12 -5.4% / -7.2% at 90 deg), not
+                  yet understood, so loading stays there.
     record_every: unload (and record a contact size) at every n-th surface
                   vertex only.  The contact still grows node by node; G comes
                   from a local fit over 7 recorded sizes.  At s = 1, q = 1.06,

@@ -27,17 +27,17 @@ and G = dGamma/dA as before.  The contact is indexed by the contact line's
 polar angle phi, which keeps growing past the equator.
 
 Below the equator both procedures give the same unloaded states (s = 10,
-q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Reach: the march ends
-where the cell next to the contact line inverts (q = 1.06: phi = 95 deg at
-s = 100, 88 deg at s = 10, 71 deg at s = 1).  Near the contact line the
-gel meets the sphere at the liquid-like Young angle theta, cos theta =
-W/sigma - 1, so each rolled edge turns by 180 deg - theta against the cell
-below it (90 deg at the equator); past that the cell becomes a sliver at any
-mesh size.  Going further needs the tip region remeshed (issue 6).  Where
-W/sigma > 2 near the contact line (small s) no Young angle exists, the tip
-is crack-like and rolling fails earlier than loading (71 deg at s = 1).
-Speed: each sub-state is predicted along the roll, and no deep loaded
-states are visited: at s = 10, 69 s against loading's 173 s (side by side).
+q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Past it the rolled
+segment must land ahead of the contact line (roll_angle): the other root,
+which is the nearer one there, folds it back through the gel, and that was
+what stopped the first version at 95 deg.  Reach on the default mesh
+(q = 1.06), where a cell next to the contact line would invert: phi = 91 deg
+at s = 1, 98 at s = 2, 118 at s = 5, 131 at s = 10, 146 at s = 100 (loading:
+82-90 deg), 21-33 s per march.  Speed: each sub-state is predicted along
+the roll, and no deep loaded states are visited (s = 10 to the equator:
+69 s against loading's 173 s, side by side).  Refinement on a failed roll
+(refine_max) and the other experiment switches are off by default
+(benchmarks/past_equator/).
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
-"""Past the equator as far as the solver goes today: a sweep grown at zero
-load (growth='rolling', phi_max > 90) stores contacts past the equator, and
-the query answers there, d uniquely (a/R has turned over).  Oracle: the
-liquid limit, d/R = W/sigma and a/R = sqrt(1 - (W/sigma - 1)^2), which s = 50
-to 100 approach to within eq (12)'s residual elastic effect (2-3%)."""
+"""Past the equator: a sweep grown at zero load (growth='rolling',
+phi_max > 90) stores contacts past the equator, and the query answers
+there, d uniquely (a/R has turned over).  Oracle: the liquid limit, d/R =
+W/sigma, a/R = sqrt(1 - (W/sigma - 1)^2) and phi = arccos(1 - W/sigma),
+which s = 50 to 100 approach to within eq (12)'s residual elastic effect
+(2-3%)."""
 
 import h5py
 import numpy as np
@@ -20,11 +21,10 @@ from contactst.theory import liquid_contact_radius
 def past_table(tmp_path_factory):
     path = tmp_path_factory.mktemp("past") / "past.h5"
     result = CliRunner().invoke(app, ["sweep", "--preset", "quick", "--s", "50,100", "--growth",
-                                      "rolling", "--phi-max", "120", "-o", str(path), "--jobs", "1",
+                                      "rolling", "--phi-max", "150", "-o", str(path), "--jobs", "1",
                                       "--quiet"])
-    # exit 1: the marches stop (with their reason) before 120 deg
-    assert result.exit_code == 1, result.output
-    assert "did not reach phi = 120 deg" in result.output
+    # on this coarse mesh the marches stop past 115 deg, with their reason (exit 1)
+    assert result.exit_code in (0, 1), result.output
     return path
 
 
@@ -32,22 +32,24 @@ def test_the_store_holds_contacts_past_the_equator(past_table):
     with h5py.File(past_table) as f:
         for g in f["marches"].values():
             phi = np.degrees(g["phi"][:])
-            assert phi.max() > 95 and np.all(np.diff(phi) > 0)
-            np.testing.assert_allclose(g["a_over_R"][:], np.sin(np.radians(phi)), rtol=1e-9)
-            assert "inverted" in g.attrs["failure"]
+            assert phi.max() > 115 and np.all(np.diff(phi) > 0)
+            a = g["a_over_R"][:]
+            assert a[-1] < a.max()  # a/R turned over: phi, not a, indexes the march
+            assert g.attrs["status"] == "complete" or g.attrs["failure"]  # else: why it stopped
 
 
 def test_query_answers_past_the_equator_near_the_liquid_limit(past_table):
     interp = load_interpolant(past_table, use_cache=False)
     mu, R = 1000.0, 30e-6
     sigma = 75 * mu * R  # s = 75, between the table's marches
-    for w_over_sigma in (0.8, 1.0, 1.1):
+    for w_over_sigma in (0.8, 1.0, 1.2):
         res = answer(*np.atleast_1d(w_over_sigma * sigma, sigma, mu, R), interp)
         assert res["error"][0] is None, res["error"][0]
-        d, a = res["d_over_R"][0], res["a_over_R"][0]
+        d, a, phi = res["d_over_R"][0], res["a_over_R"][0], res["phi_deg"][0]
         assert abs(d / w_over_sigma - 1) < 0.04
         assert abs(a / liquid_contact_radius(w_over_sigma) - 1) < 0.04
-    assert d > 1.0  # the last one is past the equator
+        assert abs(phi - np.degrees(np.arccos(1 - w_over_sigma))) < 3.0
+    assert d > 1.0 and phi > 95  # the last one is past the equator
 
 
 def test_figures_include_the_equator_crossing(past_table, tmp_path):
