@@ -112,7 +112,7 @@ class Surface:
         if code == BEYOND_LARGEST:
             return (f"past the largest computed contact: {here}, where the table reaches "
                     f"W/(mu R) = {hi:.3g} (its march at s = {g.march_s[j]:g} reaches "
-                    f"a/R = {g.march_a_hi[j]:.3g})")
+                    f"a/R = {g.march_a_hi[j]:.3g}, contact line at {g.march_phi_hi[j]:.0f} deg)")
         if code == BELOW_SMALLEST:
             return (f"below the smallest computed contact: {here}, where the table starts at "
                     f"W/(mu R) = {lo:.3g} (a/R about {g.march_a_lo[j]:.3g})")

@@ -101,7 +101,8 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
     j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
     if code == BEYOND_LARGEST:
         what = (f"contact beyond the largest computed at this s (about a/R = "
-                f"{g.march_a_hi[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
+                f"{g.march_a_hi[j]:.3g}, contact line at {g.march_phi_hi[j]:.0f} deg, at the "
+                f"nearest table s = {g.march_s[j]:g})")
     else:
         what = (f"contact smaller than the smallest computed (about a/R = "
                 f"{g.march_a_lo[j]:.3g} at the nearest table s = {g.march_s[j]:g})")

@@ -85,6 +85,7 @@ class Grid:
     march_u_hi: np.ndarray   # ... and largest
     march_a_hi: np.ndarray   # a/R of each march's largest contact
     march_a_lo: np.ndarray   # ... and smallest
+    march_phi_hi: np.ndarray  # contact-line angle of each march's largest contact, deg
 
     def arrays(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -124,9 +125,10 @@ def build_grid(marches) -> Grid:
     hi = np.array([u[marches.s == s].max() for s in s_list])
     a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
     a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
+    phi_hi = np.array([marches.phi_deg[marches.s == s].max() for s in s_list])
     c_d, c_a, c_phi = (vals[:, k].reshape(UU.shape) for k in range(3))
     return Grid(u=gu, v=gv, c_d=c_d, c_a=c_a, c_phi=c_phi, march_s=s_list, march_u_lo=lo,
-                march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo)
+                march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo, march_phi_hi=phi_hi)
 
 
 class Interpolant:
