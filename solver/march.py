@@ -184,6 +184,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         return result
     if not (isinstance(options.record_every, int) and options.record_every >= 1):
         raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
+    if options.record_every != 1 and options.growth != "loading":
+        # rolling records every edge: its cost is the roll, not an unloading
+        raise ValueError("record_every applies to growth 'loading' only")
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")
     if options.growth == "rolling":

@@ -64,3 +64,5 @@ def test_recording_every_second_vertex_keeps_the_same_states(jkr_march):
     assert r2.phi.size in (full.phi.size // 2, full.phi.size // 2 + 1)
     with pytest.raises(ValueError, match="record_every"):
         run_march(0.0, 8.0, SolverOptions(record_every=0))
+    with pytest.raises(ValueError, match="record_every"):
+        run_march(10.0, 8.0, SolverOptions(record_every=2, growth="rolling"))

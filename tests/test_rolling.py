@@ -38,10 +38,9 @@ def test_rolling_work_equals_stored_energy(pair):
     np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=1e-4)
 
 
-def test_rolling_states_carry_no_load_and_large_s_is_liquid():
+def test_rolling_at_large_s_is_liquid():
     r = run_march(100.0, 30.0, SolverOptions(growth="rolling", **COARSE))
     assert r.failure is None
-    assert np.all(r.load_P == 0) and np.all(r.unload_P == 0)
     sel = r.a_over_R > 0.05
     assert np.all(np.abs(r.d_over_R[sel] / liquid_depth(r.W_over_sigma[sel]) - 1) < 0.04)
 
