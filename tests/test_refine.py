@@ -71,3 +71,15 @@ def test_transfer_to_a_refined_mesh_is_exact():
     idx = node_map(hs.X, new.X, old)
     np.testing.assert_allclose(y[idx], x[old], atol=1e-14)
     np.testing.assert_allclose(y[idx + new.n_nodes], x[old + hs.n_nodes], atol=1e-14)
+
+
+def test_nodal_jacobian_of_a_homogeneous_stretch():
+    # u_r = a r, u_z = b z: J = (1 + a)(1 + b)(1 + a) at every node,
+    # (1 + a)(1 + b) in the plane.
+    hs = HalfSpace(10.0, COARSE)
+    a, b = 0.1, -0.3
+    x = np.zeros(hs.n_dofs)
+    x[:hs.n_nodes] = a * hs.X[0]
+    x[hs.n_nodes:2 * hs.n_nodes] = b * hs.X[1]
+    np.testing.assert_allclose(hs.bulk.nodal_jacobian(x), (1 + a) * (1 + b), rtol=1e-12)
+    assert abs(hs.bulk.min_nodal_jacobian(x) - (1 + a) ** 2 * (1 + b)) < 1e-12
