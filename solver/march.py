@@ -61,12 +61,12 @@ class SolverOptions:
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
                   'auto': rolling for s >= 5, loading below.  Reach on the
-                  default mesh, loading / rolling: s = 1 89.7 / 91.4 deg,
-                  s = 2 82.5 / 98.1, s = 5 86.1 / 118.0, s = 10 88.1 / 130.8,
-                  s = 100 85.4 / 145.6; rolling takes 21-33 s a march.  Below
-                  s = 5 the two differ more than the mesh error near the
-                  equator (s = 1: d vs eq 12 -5.4% / -7.2% at 90 deg), not
-                  yet understood, so loading stays there.
+                  default mesh (r_fine 3.5), loading / rolling: s = 1 89.7 /
+                  83.3 deg, s = 2 82.5 / 98.1, s = 5 86.1 / 118.0, s = 10
+                  88.1 / 130.8, s = 100 85.4 / 128.3; rolling takes 28-39 s
+                  a march.  At s = 1 rolling stops earlier and the two differ
+                  by more than the mesh error (d vs eq 12 at 60 deg: -3.0%
+                  loading, -3.7% rolling), not yet understood.
     record_every: unload (and record a contact size) at every n-th surface
                   vertex only.  The contact still grows node by node; G comes
                   from a local fit over 7 recorded sizes.  At s = 1, q = 1.06,
@@ -74,11 +74,12 @@ class SolverOptions:
                   a/R = 0.6, but d by up to 0.5% near the equator (where ln d
                   curves fast in ln A), for 35% fewer Newton iterations and
                   30% fewer factorisations.
-    roll_path:    'rolling' only (experiments of benchmarks/past_equator/):
-                  'rigid' (the default) rotates the segment rigidly about the
-                  contact line; 'chord' moves its nodes on straight lines from
-                  where they are to where the rigid roll lands them (same end
-                  state, another path of equilibria).
+    roll_path:    'rolling' only: 'chord' (the default) moves the segment's
+                  nodes on straight lines from where they are to where the
+                  rigid roll lands them; 'rigid' rotates it about the contact
+                  line.  The end states are the same (equilibria; Gamma is a
+                  state function), but the rigid path folds cell corners on
+                  the way past the equator (benchmarks/past_equator/).
     roll_edges:   'rolling' only: surface edges rolled together per step (1).
     refine_max:   'rolling' only: when a roll fails (an element nearly
                   inverted, or no convergence), go back to the last
@@ -91,9 +92,11 @@ class SolverOptions:
                   max_edge R in the current configuration.
     admissible:   'rolling' only: Newton's line search rejects iterates
                   that fold a cell (min J <= 0 at a quadrature point).
-    nodal_guard:  'rolling' only: a state is accepted only if J > 0 at the
-                  P2 nodes too (no folded corner), besides J >= 0.05 at the
-                  quadrature points.
+    nodal_guard:  'rolling' only (on by default): a state is accepted only if
+                  J > 0 at the P2 nodes too, besides J >= 0.05 at the
+                  quadrature points: a P2 cell can fold at a corner while its
+                  quadrature points look fine (at s = 100, 145.6 deg had
+                  J = -0.19 at a node).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -105,12 +108,12 @@ class SolverOptions:
     linear_solver: str = "auto"
     growth: str = "loading"
     record_every: int = 1
-    roll_path: str = "rigid"
+    roll_path: str = "chord"
     roll_edges: int = 1
     refine_max: int = 0
     max_edge: float | None = None
     admissible: bool = False
-    nodal_guard: bool = False
+    nodal_guard: bool = True
 
     def as_dict(self) -> dict:
         d = asdict(self)

@@ -30,14 +30,18 @@ Below the equator both procedures give the same unloaded states (s = 10,
 q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Past it the rolled
 segment must land ahead of the contact line (roll_angle): the other root,
 which is the nearer one there, folds it back through the gel, and that was
-what stopped the first version at 95 deg.  Reach on the default mesh
-(q = 1.06), where a cell next to the contact line would invert: phi = 91 deg
-at s = 1, 98 at s = 2, 118 at s = 5, 131 at s = 10, 146 at s = 100 (loading:
-82-90 deg), 21-33 s per march.  Speed: each sub-state is predicted along
-the roll, and no deep loaded states are visited (s = 10 to the equator:
-69 s against loading's 173 s, side by side).  Refinement on a failed roll
-(refine_max) and the other experiment switches are off by default
-(benchmarks/past_equator/).
+what stopped the first version at 95 deg.  By default the nodes move on
+straight lines to where they land (roll_path 'chord': the same end states
+as the rigid rotation, which folds cell corners on the way) and a state
+with a cell folded at a P2 node is refused (nodal_guard).  Reach on the
+default mesh with r_fine = 3.5: phi = 83 deg at s = 1, 98 at s = 2, 118 at
+s = 5, 131 at s = 10, 148 at s = 20, 128 at s = 100 (loading: 82-90 deg),
+28-39 s per march; the stop is the gel's wedge at the contact line closing
+(W/sigma 1.65-2.06 there).  Each sub-state is predicted along the roll and
+no deep loaded states are visited (s = 10 to the equator: 69 s against
+loading's 173 s, side by side).  Refinement on a failed roll (refine_max)
+and the other experiment switches are off by default; see
+docs/past-equator-notes.md.
 """
 
 from __future__ import annotations
