@@ -41,7 +41,10 @@ def format_record(record: dict) -> str:
     if r is None:
         return f"{p}: FAILED after {record['wall_time']:.0f} s: {record['failure'].splitlines()[0]}"
     a = r.a_over_R.max() if r.a_over_R.size else math.nan
-    line = f"{p}: {r.phi.size} contact sizes to a/R = {a:.3f}, {record['wall_time']:.0f} s"
+    phi = math.degrees(r.phi[-1]) if r.phi.size else math.nan
+    # past the equator a/R turns over: the contact-line angle says how far
+    reach = f"a/R = {a:.3f}" if not phi > 90 else f"phi = {phi:.1f} deg"
+    line = f"{p}: {r.phi.size} contact sizes to {reach}, {record['wall_time']:.0f} s"
     if record["status"] != "complete":
         line += f"; stopped early: {record['failure']}"
     return line
