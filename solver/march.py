@@ -68,7 +68,8 @@ class SolverOptions:
                   by more than the mesh error (d vs eq 12 at 60 deg: -3.0%
                   loading, -3.7% rolling), not yet understood.
     record_every: unload (and record a contact size) at every n-th surface
-                  vertex only.  The contact still grows node by node; G comes
+                  vertex only (growth 'loading', and the loading marches of
+                  'auto').  The contact still grows node by node; G comes
                   from a local fit over 7 recorded sizes.  At s = 1, q = 1.06,
                   every 2nd vertex changes G by < 6.3e-4 and d by < 1e-4 up to
                   a/R = 0.6, but d by up to 0.5% near the equator (where ln d
@@ -179,7 +180,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         from dataclasses import replace
         rolling = s >= AUTO_ROLLING_FROM_S
         result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
-                           replace(options, growth="rolling" if rolling else "loading"), progress)
+                           replace(options, growth="rolling" if rolling else "loading",
+                                   record_every=1 if rolling else options.record_every),
+                           progress)
         result.options = result.options | {"growth": "auto"}
         if not rolling and phi_max_deg > MAX_PHI_DEG and result.failure is None:
             result.failure = (f"growth 'auto' grows by loading below s = {AUTO_ROLLING_FROM_S:g}, "
@@ -187,9 +190,10 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         return result
     if not (isinstance(options.record_every, int) and options.record_every >= 1):
         raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
-    if options.record_every != 1 and options.growth != "loading":
+    if options.record_every != 1 and options.growth == "rolling":
         # rolling records every edge: its cost is the roll, not an unloading
-        raise ValueError("record_every applies to growth 'loading' only")
+        # ('auto' applies record_every to its loading marches)
+        raise ValueError("record_every applies to growth 'loading' (and auto's loading) only")
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")
     if options.growth == "rolling":
