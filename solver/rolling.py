@@ -204,6 +204,17 @@ def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
     return new, bonds, st, linear, entry
 
 
+def _refined(hs: HalfSpace, saved, state: State, ahead: np.ndarray, options: SolverOptions,
+             solve_kw: dict, profile_nodes: np.ndarray, step: int, reason: str):
+    """_refine_ahead and the march's bookkeeping: the refined mesh, bonds,
+    state, solve options (its linear context) and profile nodes renumbered
+    on it, and the log entry."""
+    new, bonds, st, linear, entry = _refine_ahead(hs, saved, state, ahead, options, solve_kw)
+    entry.update(step=step, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))), reason=reason)
+    profile_nodes = node_map(entry.pop("X_old"), new.X, profile_nodes)
+    return new, bonds, st, dict(solve_kw, linear=linear), profile_nodes, entry
+
+
 def hs_energy(hs: HalfSpace, x: np.ndarray) -> float:
     return float(hs.energy(x))
 
@@ -251,19 +262,15 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                 # the equator): refine before rolling it.
                 tries += 1
                 try:
-                    hs, bonds, state, linear, entry = _refine_ahead(
-                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                    hs, bonds, state, solve_kw, profile_nodes, entry = _refined(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw, profile_nodes,
+                        k, f"edge longer than {options.max_edge} R")
                 except ConvergenceError as err2:
                     failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): "
                                f"refinement of a long edge failed: {err2}")
                     break
-                solve_kw = dict(solve_kw, linear=linear)
-                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
-                             reason=f"edge longer than {options.max_edge} R")
                 remesh_log.append(entry)
-                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
-                nodes = hs.surface_nodes
-                n_vertices = hs.mesh.p.shape[1]
+                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
                 continue
         try:
             new_state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
@@ -277,19 +284,15 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                 # (exactly: nested spaces), re-solve and roll again.
                 tries += 1
                 try:
-                    hs, bonds, state, linear, entry = _refine_ahead(
-                        hs, saved, state, nodes[k:k + 4], options, solve_kw)
+                    hs, bonds, state, solve_kw, profile_nodes, entry = _refined(
+                        hs, saved, state, nodes[k:k + 4], options, solve_kw, profile_nodes,
+                        k, str(err))
                 except ConvergenceError as err2:
                     failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
                                f"refinement {tries} failed: {err2}")
                     break
-                solve_kw = dict(solve_kw, linear=linear)
-                entry.update(step=k, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
-                             reason=str(err))
                 remesh_log.append(entry)
-                profile_nodes = node_map(entry.pop("X_old"), hs.X, profile_nodes)
-                nodes = hs.surface_nodes
-                n_vertices = hs.mesh.p.shape[1]
+                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
                 continue
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
             if tries:
