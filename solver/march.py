@@ -64,9 +64,10 @@ class SolverOptions:
                   default mesh (r_fine 3.5), loading / rolling: s = 1 89.7 /
                   83.3 deg, s = 2 82.5 / 98.1, s = 5 86.1 / 118.0, s = 10
                   88.1 / 130.8, s = 100 85.4 / 128.3; rolling takes 28-39 s
-                  a march.  At s = 1 rolling stops earlier and the two differ
-                  by more than the mesh error (d vs eq 12 at 60 deg: -3.0%
-                  loading, -3.7% rolling), not yet understood.
+                  a march.  At s = 1 rolling stops earlier, and its W is
+                  1.0% above loading's at 60 deg and 1.9% at 80 deg on the
+                  same mesh (1e-4 at s = 10): no-slip contact remembers
+                  whether it was bonded under load or at zero load.
     record_every: unload (and record a contact size) at every n-th surface
                   vertex only (growth 'loading', and the loading marches of
                   'auto').  The contact still grows node by node; G comes
