@@ -26,7 +26,7 @@ with P = 0 it is the only work done, so
 and G = dGamma/dA as before.  The contact is indexed by the contact line's
 polar angle phi, which keeps growing past the equator.
 
-Below the equator both procedures give the same unloaded states (s = 10,
+Below the equator, at large s, both give the same unloaded states (s = 10,
 q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Past it the rolled
 segment must land ahead of the contact line (roll_angle): the other root,
 which is the nearer one there, folds it back through the gel, and that was

@@ -1,7 +1,7 @@
 """Contact grown at zero load (growth='rolling', solver/rolling.py), fast.
 
 Oracles: the paper's loading procedure, an independent path to the same
-contacts (on the same mesh the two give the same unloaded states: at s = 10,
+contacts (on the same mesh, at large s, the two give the same unloaded states: at s = 10,
 q = 1.06, G agrees to 1e-4 up to a/R = 0.5 and 0.2% at 0.9), the energy
 balance (the rolling work against the stored energy) and the liquid limit."""
 
