@@ -19,7 +19,7 @@ contact size a triad (a/R, W/(mu R), W/sigma), (d/R, W/(mu R), W/sigma).
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -178,7 +178,6 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     """March the contact from the seed to the contact angle phi_max_deg."""
     validate(s, phi_max_deg, options.growth)
     if options.growth == "auto":
-        from dataclasses import replace
         rolling = s >= AUTO_ROLLING_FROM_S
         result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
                            replace(options, growth="rolling" if rolling else "loading",

@@ -199,7 +199,7 @@ def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
                                f"its quadrature points (seen on the refined mesh)")
     st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
     entry = dict(min_J_transfer=j_transfer, cells=int(cells.size), n_dofs=int(new.n_dofs), energy_old=e_old,
-                 energy_transfer=e_transfer, energy_new=hs_energy(new, st.x),
+                 energy_transfer=e_transfer, energy_new=float(new.energy(st.x)),
                  min_J=float(new.bulk.min_jacobian(st.x)), X_old=hs.X)
     return new, bonds, st, linear, entry
 
@@ -213,10 +213,6 @@ def _refined(hs: HalfSpace, saved, state: State, ahead: np.ndarray, options: Sol
     entry.update(step=step, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))), reason=reason)
     profile_nodes = node_map(entry.pop("X_old"), new.X, profile_nodes)
     return new, bonds, st, dict(solve_kw, linear=linear), profile_nodes, entry
-
-
-def hs_energy(hs: HalfSpace, x: np.ndarray) -> float:
-    return float(hs.energy(x))
 
 
 def run_rolling_march(s: float, phi_max_deg: float = 150.0,

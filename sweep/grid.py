@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
+from contactst.solver.march import GROWTH, validate
 
 PARAMETERS = ("s",)  # the sweep's dimensions, in order
 S_MAX = 1000.0
@@ -67,7 +68,6 @@ class SweepSpec:
         q = self.solver.mesh.q
         if not (math.isfinite(q) and 1 < q <= 2):
             raise ValueError(f"the mesh ratio q must be in (1, 2], got {q}")
-        from contactst.solver.march import GROWTH, validate
         if self.solver.growth not in GROWTH:
             raise ValueError(f"growth must be one of {GROWTH}, got {self.solver.growth!r}")
         if self.phi_max is not None:
