@@ -48,8 +48,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from contactst.query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, INSIDE, S_TOO_LARGE,
-                                         S_TOO_SMALL, Interpolant, v_limits, v_of)
-from contactst.theory import style_contact_radius, style_depth
+                                         S_TOO_SMALL, Interpolant, contact_radius, phi_flat,
+                                         v_limits, v_of)
+from contactst.theory import style_depth
 
 from .data import Beads
 
@@ -83,19 +84,18 @@ class Surface:
         # The same bilinear reading of the same grid as Interpolant.evaluate
         # inside the reach; outside, the coordinates are clipped to the grid.
         self._cd = RegularGridInterpolator((g.u, g.v), g.c_d, method="linear")
-        self._ca = RegularGridInterpolator((g.u, g.v), g.c_a, method="linear")
+        self._cphi = RegularGridInterpolator((g.u, g.v), g.c_phi, method="linear")
         self._box = (g.u[0], g.u[-1], g.v[0], g.v[-1])
 
     def continued(self, X, s):
         """d/R, a/R: the FE surface inside the reach, continued smoothly
-        beyond it (NaN only where eq 13 has no root, past engulfment)."""
+        beyond it (a/R = sin phi, as in Interpolant.evaluate)."""
         X, s = np.broadcast_arrays(np.asarray(X, float), np.asarray(s, float))
         u0, u1, v0, v1 = self._box
         pts = np.column_stack([np.clip(np.log(X).ravel(), u0, u1),
                                np.clip(v_of(s, X).ravel(), v0, v1)])
         d = style_depth(X, s) * np.exp(self._cd(pts).reshape(X.shape))
-        with np.errstate(invalid="ignore"):
-            a = style_contact_radius(d, s) * np.exp(self._ca(pts).reshape(X.shape))
+        a = contact_radius(phi_flat(d), self._cphi(pts).reshape(X.shape))
         return d, a
 
     def reach(self, X, s):

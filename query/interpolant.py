@@ -1,17 +1,21 @@
 """d and a for any (W/(mu R), s) from a table's triads: the inversion.
 
-What is interpolated.  Style et al.'s eq (12) for d and eq (13) for a are
-exact in both limits (JKR at s = 0, the liquid at s -> inf) and within a few
-per cent of the FE in between.  The table's rows are therefore turned into
-*corrections* to them,
+What is interpolated.  Style et al.'s eq (12) for d is exact in both
+limits (JKR at s = 0, the liquid at s -> inf) and within a few per cent of
+the FE in between.  The table's rows are therefore turned into
+*corrections* to closed forms,
 
-    c_d = ln(d_FE / d_12(W/muR, s)),    c_a = ln(a_FE / a_13(d_FE, s)),
+    c_d = ln(d_FE / d_12(W/muR, s)),    c_phi = ln(phi_FE / phi_flat(d_FE)),
 
-which are small (|c| < 0.1) and smooth, and only those are interpolated:
-the closed forms carry the strong variation (d from 1e-4 R to R) exactly.
-The contact line's polar angle phi is interpolated the same way, as
-c_phi = ln(phi_FE / phi_flat(d_FE)) (see phi_flat): it indexes contacts
-past the equator, where a/R turns over.
+which are small (|c| < 0.25) and smooth, and only those are interpolated:
+the closed forms carry the strong variation (d from 1e-4 R to 2 R) exactly.
+phi is the contact line's polar angle on the sphere (phi_flat: the angle
+of a contact line at the far surface's level); it indexes contacts past the
+equator, where a/R turns over, and gives a exactly: the contact line lies
+on the sphere, so a = R sin phi.  (Interpolating a itself, as a correction
+to eq (13), was worse: on the table past the equator 0.60% off at its own
+rows and 3.5% at held-out ones, where a falls steeply; sin phi gives 0.12%
+and 0.69%.)
 
 Coordinates.  u = ln(W/(mu R)) and v = ln(s + KAPPA a_0), where a_0 =
 (9 pi W / (8 mu R))^(1/3) is JKR's contact radius for that W (eq 1), known
@@ -50,7 +54,7 @@ from contactst.theory import style_contact_radius, style_depth
 
 KAPPA = 0.05
 S_LIMITS = 0.01  # v of the per-march limits: ln(s + S_LIMITS), one value per march
-GRID_U, GRID_V = 480, 240  # the cached evaluation grid
+GRID_U, GRID_V = 480, 480  # the cached evaluation grid
 
 # Limit codes of evaluate(): where a query left the table.
 INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL = 0, 1, 2, 3, 4
@@ -78,7 +82,6 @@ class Grid:
     u: np.ndarray
     v: np.ndarray
     c_d: np.ndarray          # (len(u), len(v))
-    c_a: np.ndarray
     c_phi: np.ndarray        # ln(phi / phi_flat(d)): the contact line's polar angle
     march_s: np.ndarray      # the table's s values, ascending
     march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
@@ -91,10 +94,15 @@ class Grid:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def corrections(W_over_muR, s, d_over_R, a_over_R):
-    """The table rows as corrections to eqs (12)-(13) (see the module docstring)."""
-    d12 = style_depth(W_over_muR, s)
-    return np.log(d_over_R / d12), np.log(a_over_R / style_contact_radius(d_over_R, s))
+def corrections(W_over_muR, s, d_over_R, phi_deg):
+    """The table rows as corrections to eq (12) and phi_flat (module docstring)."""
+    return (np.log(d_over_R / style_depth(W_over_muR, s)),
+            np.log(np.radians(phi_deg) / phi_flat(d_over_R)))
+
+
+def contact_radius(phi_flat_rad, c_phi):
+    """a/R = sin phi of a contact line at phi = phi_flat exp(c_phi) on the sphere."""
+    return np.sin(np.minimum(phi_flat_rad * np.exp(c_phi), np.pi))
 
 
 def phi_flat(d_over_R):
@@ -112,9 +120,8 @@ def build_grid(marches) -> Grid:
     if np.unique(marches.s).size < 2:
         raise ValueError("a table needs marches at two s values at least to interpolate in s")
     u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
-    c_d, c_a = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.a_over_R)
-    c_phi = np.log(np.radians(marches.phi_deg) / phi_flat(marches.d_over_R))
-    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_a, c_phi]),
+    c_d, c_phi = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.phi_deg)
+    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_phi]),
                           kernel="thin_plate_spline", degree=1)
     gu = np.linspace(u.min(), u.max(), GRID_U)
     gv = np.linspace(v.min(), v.max(), GRID_V)
@@ -126,18 +133,19 @@ def build_grid(marches) -> Grid:
     a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
     a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
     phi_hi = np.array([marches.phi_deg[marches.s == s].max() for s in s_list])
-    c_d, c_a, c_phi = (vals[:, k].reshape(UU.shape) for k in range(3))
-    return Grid(u=gu, v=gv, c_d=c_d, c_a=c_a, c_phi=c_phi, march_s=s_list, march_u_lo=lo,
+    c_d, c_phi = (vals[:, k].reshape(UU.shape) for k in range(2))
+    return Grid(u=gu, v=gv, c_d=c_d, c_phi=c_phi, march_s=s_list, march_u_lo=lo,
                 march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo, march_phi_hi=phi_hi)
 
 
 class Interpolant:
     """Vectorised d/R and a/R of (W/(mu R), s) from a Grid.
 
-    The grid is read bilinearly: its spacing (0.03 in u, 0.04 in v) is fine
-    enough for the small, smooth corrections that the bilinear error (h^2/8
-    times their curvature) stays below 1e-5, and it keeps scipy out of a
-    query's import time (0.35 s of a 0.8 s shell call)."""
+    The grid is read bilinearly (it keeps scipy out of a query's import
+    time: 0.35 s of a 0.8 s shell call).  Its spacing, 0.042 in u and 0.025
+    in v, returns the table's own rows to 1.4e-4 in d and 6.6e-4 in a (at
+    s = 20, phi = 129 deg, where the corrections bend fastest); half the
+    points in v gave 2.8e-4 and 1.2e-3."""
 
     def __init__(self, grid: Grid):
         self.grid = grid
@@ -183,7 +191,8 @@ class Interpolant:
         code: INSIDE, or the limit crossed (BELOW_SMALLEST, BEYOND_LARGEST
         contact; S_TOO_LARGE, S_TOO_SMALL: a table without s = 0).  nearest:
         the nearest valid W/(mu R) (or s for the s limits).  Outside the table, d and a are NaN unless
-        `extrapolate`, which gives eqs (12)-(13) there (exact in both limits)."""
+        `extrapolate`, which gives eqs (12)-(13) there (exact in both limits).
+        Inside, a/R = sin phi of the interpolated contact-line angle."""
         X, s = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float))
         u = np.log(X)
         lo, hi = self.limits(s)
@@ -200,10 +209,10 @@ class Interpolant:
         inside = code == INSIDE
         v = v_of(s, X)
         c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
-        c_a = np.where(inside, self._bilinear(self.grid.c_a, u, v), 0.0)
+        c_phi = self._bilinear(self.grid.c_phi, u, v)
         d = d12 * np.exp(c_d)
         with np.errstate(invalid="ignore"):  # eq (13) has no root past engulfment: NaN
-            a = style_contact_radius(d, s) * np.exp(c_a)
+            a = np.where(inside, contact_radius(phi_flat(d), c_phi), style_contact_radius(d, s))
         if not extrapolate:
             d = np.where(inside, d, np.nan)
             a = np.where(inside, a, np.nan)

@@ -166,6 +166,8 @@ class Job:
 
 PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
 PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 3.0, 15.0, 70.0)  # one between each pair, roughly
+PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle (issue 6)
+PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 
 
 def preset(name: str) -> SweepSpec:
@@ -176,14 +178,20 @@ def preset(name: str) -> SweepSpec:
                 JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
                 the converged mesh), to try the tool and for CI;
     published:  the grid of the shipped table, at the converged default
-                mesh (q = 1.06: about 80 contact sizes per march).
+                ring ratio (q = 1.06: about 80 contact sizes per march to
+                the equator), to a contact-line angle of 150 deg with growth
+                'auto' (the paper's loading below s = 5, which stops at the
+                equator; rolling from s = 5 up, which passes it) and the
+                fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
+                the contact line's reference radius reaches about 2 R).
     """
     if name == "quick":
         return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0, 100.0), a_max=0.5,
                          solver=SolverOptions(mesh=MeshOptions(q=1.15), a_seed=0.02))
     if name == "published":
-        return SweepSpec(s_values=PUBLISHED_S, a_max=1.0, solver=SolverOptions(),
-                         holdout_s=PUBLISHED_HOLDOUT_S)
+        return SweepSpec(s_values=PUBLISHED_S, solver=SolverOptions(mesh=PUBLISHED_MESH,
+                                                                    growth="auto"),
+                         holdout_s=PUBLISHED_HOLDOUT_S, phi_max=PUBLISHED_PHI_MAX)
     raise ValueError(f"unknown preset {name!r}; choose 'quick' or 'published'")
 
 

@@ -7,6 +7,8 @@ import math
 import os
 import sys
 
+from contactst.solver.march import AUTO_ROLLING_FROM_S
+
 from .grid import SweepSpec
 
 
@@ -26,8 +28,11 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
            if spec.phi_max is None else f"contact-line angle phi = {spec.phi_max:g} deg")
         + f", about {spec.contact_sizes_estimate()} per march"
         + ("" if spec.solver.growth == "loading" else f"; grown by {spec.solver.growth}"),
-        f"  mesh: ring ratio q = {m.q:g}, domain radius max(200, 50 s) R"
-        if m.domain_radius is None else f"  mesh: ring ratio q = {m.q:g}, domain radius {m.domain_radius:g} R",
+        f"  mesh: ring ratio q = {m.q:g} out to {m.r_fine:g} R, domain radius "
+        + ("max(200, 50 s) R" if m.domain_radius is None else f"{m.domain_radius:g} R")
+        + ("" if spec.solver.growth != "auto" else
+           f"\n  growth auto: the paper's loading below s = {AUTO_ROLLING_FROM_S:g} "
+           "(stops at the equator), rolling at zero load from there up"),
         f"  run on: {workers}",
     ])
 

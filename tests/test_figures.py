@@ -6,7 +6,7 @@ import pytest
 
 from contactst.query.cache import load_interpolant
 from contactst.query.table import shipped_table
-from contactst.theory import jkr_depth_from_w, style_depth
+from contactst.theory import jkr_depth_from_w
 
 
 @pytest.fixture(autouse=True)
@@ -19,7 +19,9 @@ def test_all_figures_render(tmp_path):
     from contactst.figures.paper import FIGURES, make_all
 
     written = make_all(shipped_table(), tmp_path)
-    assert [p.stem for p in written] == list(FIGURES)
+    # the shipped table reaches past the equator (rolling from s = 5 up),
+    # so the continuity figure is drawn too
+    assert [p.stem for p in written] == list(FIGURES) + ["equator"]
     for p in written:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
 
@@ -28,12 +30,12 @@ def test_fig4a_claim_depth_rises_from_jkr_to_the_liquid_limit():
     """Paper, Fig 4a: at W/sigma = 1, d/R follows JKR as s -> 0 and rises
     to the liquid limit d/R = W/sigma = 1 as s grows."""
     interp = load_interpolant(shipped_table())
-    s = np.geomspace(2e-3, 30, 60)  # beyond s ~ 40 the contact passes the equator
+    s = np.geomspace(2e-3, 100, 80)
     d, _, code, _ = interp.evaluate(s, s)  # W/(mu R) = s at W/sigma = 1
     assert np.all(code == 0)
     assert np.all(np.diff(d) > 0)
     assert d[0] == pytest.approx(jkr_depth_from_w(s[0]), rel=0.05)
-    # ... and at s = 30 is within 6% of the liquid limit, where eq (12)
-    # (exact in both limits) puts it
-    assert 0.94 < d[-1] < 1.0
-    assert d[-1] == pytest.approx(style_depth(s[-1], s[-1]), rel=0.015)
+    # ... and at s = 100 is within 4% of the liquid limit (the tolerance of
+    # issue 6's liquid-limit must-show), from below: elasticity still
+    # carries part of the energy
+    assert 0.96 < d[-1] < 1.0

@@ -7,11 +7,12 @@ Gaussian noise on d and a, fixed seeds), never the fit's own output.  The
 beads are the Style-like set of the issue: ten radii log-spaced from 3 to
 30 um, (W, sigma) = (60, 40) mN/m, E = 3, 85, 250, 500 kPa.  Only the beads
 the table answers at the true (W, sigma) are kept, and each test asserts
-how many that is: the shipped table stops at the equator (a/R <= 1, and
-a/R = 0.59 at s = 0), so on the softest gel it answers one bead of ten
-today.  When the table reaches further (issue 6) these tests cover more
-beads automatically: the counts are lower bounds, and the 3 kPa recovery
-test, an expected failure today, starts to assert the recovery."""
+how many that is: on the softest gel (3 kPa) the beads sit past the
+equator (phi = 84-111 deg), which the shipped table reaches from s = 5 up
+(rolling marches); it answers 8 of the ten there.  The two it leaves out
+(R = 18 and 23 um, s = 2.2 and 1.7) fall where the table's loading marches
+stop at the equator.  A table that passed the equator at every s would
+cover them too: the counts are lower bounds."""
 
 from __future__ import annotations
 
@@ -95,15 +96,12 @@ def test_continued_surface_is_the_query_inside_the_reach(interp, surface):
 
 def test_soft_gel_3kPa_recovers_W_and_sigma(interp, surface):
     """(60, 40) mN/m on E = 3 kPa: W and sigma within 5%, the truths inside
-    the 95% intervals.  Today's table answers only the largest bead (R = 30
-    um, d/R = 0.73, a/R = 0.99): the others' contacts pass the largest the
-    table computed, at the equator (eq 12 puts their d/R at 0.84 to 1.33).
-    One bead cannot give two parameters with an error bar, so
-    the fit refuses, and the recovery is an expected failure until the
-    table reaches past the equator; then the same test asserts it."""
+    the 95% intervals.  Eight beads are inside the table (d/R 0.73-1.27,
+    contact line at 84-111 deg); with fewer than two the fit would refuse,
+    and the test says so as an expected failure instead of passing."""
     beads, left_out = beads_for(interp, 3e3)
     n = len(beads)
-    assert n >= 1 and n + left_out.size == R_BEADS.size  # 1 of 10 on the shipped table
+    assert n >= 1 and n + left_out.size == R_BEADS.size  # 8 of 10 on the shipped table
     if n < MIN_BEADS:
         with pytest.raises(BadData, match=f"{n} bead"):
             fit_beads(beads, surface)

@@ -72,5 +72,6 @@ def test_past_the_equator_needs_rolling():
     ok = sweep_grid.with_overrides(spec, phi_max=120.0, growth="rolling")
     assert ok.phi_max_deg == 120.0 and ok.reach() == "phi = 120 deg"
     assert sweep_grid.SweepSpec.from_json(ok.to_json()) == ok
-    # specs without phi_max keep their old JSON (the shipped table's matches)
-    assert "phi_max" not in sweep_grid.preset("published").as_dict()
+    # specs without phi_max keep their old JSON (files written before it resume)
+    assert "phi_max" not in spec.as_dict()
+    assert sweep_grid.preset("published").phi_max == 150.0

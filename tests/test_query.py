@@ -251,7 +251,7 @@ def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypat
     for junk in (b"", b"garbage", path.read_bytes()[:100]):
         path.write_bytes(junk)
         third = load_interpolant(table)
-        np.testing.assert_array_equal(first.grid.c_a, third.grid.c_a)
+        np.testing.assert_array_equal(first.grid.c_phi, third.grid.c_phi)
 
 
 def test_theory_flag_sets_the_closed_forms_beside_the_answer():
