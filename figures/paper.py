@@ -146,15 +146,17 @@ def regime_map(table: Path):
 
     plt = _plt()
     interp = load_interpolant(table)
-    X = np.geomspace(1e-5, 20, 260)
+    X = np.geomspace(1e-5, 300, 300)  # to s = 100 at W/sigma = 3
     Y = np.geomspace(1e-3, 2.0, 240)
     XX, YY = np.meshgrid(X, Y)
     S = XX / YY
     d, a, code, _ = interp.evaluate(XX, S)
     share = surface_share(XX, S, d)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
-    for ax, field, name in ((axes[0], d, "d/R"), (axes[1], a, "a/R")):
-        levels = [1e-4, 1e-3, 1e-2, 0.03, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0]
+    base = [1e-4, 1e-3, 1e-2, 0.03, 0.1, 0.3, 0.5, 0.7, 0.9]
+    # past the equator d/R passes 1 while a/R turns back below 1
+    for ax, field, name, levels in ((axes[0], d, "d/R", base + [1.0, 1.25, 1.5]),
+                                    (axes[1], a, "a/R", base + [0.99])):
         cs = ax.contour(XX, YY, field, levels=levels, colors="C0", linewidths=1)
         ax.clabel(cs, fontsize=7, fmt="%g")
         rb = ax.contour(XX, YY, share, levels=list(REGIME_BOUNDS), colors="C3",

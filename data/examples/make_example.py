@@ -8,9 +8,10 @@ Three gels (E = 85, 250, 500 kPa), ten glass beads each, R log-spaced from
 issue; Xu et al. fitted 52-64 and 32-43 mN/m to Style et al.'s data).  d
 and a are the shipped table's answers (contactst.query) times (1 + 0.03
 eps), eps standard normal from numpy's default_rng(SEED), drawn gel by gel
-(all d, then all a).  The 3 kPa gel of Style et al. is left out: today's
-table stops at the equator, where it answers only the largest bead of ten
-(the others sink past it); --soft adds the beads it does answer."""
+(all d, then all a).  --soft adds Style et al.'s softest gel, E = 3 kPa,
+with the beads the table answers (8 of 10: their contact lines sit at 84 to
+111 deg, past the equator; R = 18 and 23 um, at s = 2.2 and 1.7, fall where
+the table's loading marches stop at the equator)."""
 
 from __future__ import annotations
 
