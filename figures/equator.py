@@ -34,19 +34,22 @@ def marches_past_equator(table: Path, margin_deg: float = 5.0) -> list[dict]:
     return sorted(out, key=lambda m: m["s"])
 
 
-def equator_jump(phi_deg: np.ndarray, y: np.ndarray, window_deg: float = 20.0,
-                 gap_deg: float = 2.0) -> float:
-    """Relative jump of y at phi = 90 deg: quadratic fits of ln y in phi on
-    either side (points within window_deg of the equator, none within
-    gap_deg), extrapolated to 90 deg, and their difference.  NaN when a side
-    has fewer than 4 points."""
-    left = (phi_deg > 90 - window_deg) & (phi_deg < 90 - gap_deg)
-    right = (phi_deg > 90 + gap_deg) & (phi_deg < 90 + window_deg)
-    if left.sum() < 4 or right.sum() < 4:
+def equator_jump(phi_deg: np.ndarray, y: np.ndarray, window_deg: float = 30.0,
+                 degree: int = 3) -> float:
+    """Relative jump of y at phi = 90 deg: a least-squares fit of ln y over
+    the points within window_deg of the equator by a polynomial in phi plus a
+    step at 90 deg, J H(phi - 90); returns exp(J) - 1.  One fit across both
+    sides, because past the equator one rolled edge spans 8-12 deg, so a
+    30-deg window holds only 3-4 points there.  NaN when a side has fewer
+    than 3 points or the fit has no spare degree of freedom."""
+    near = np.abs(phi_deg - 90.0) < window_deg
+    x, ly = phi_deg[near] - 90.0, np.log(y[near])
+    step = (x > 0).astype(float)
+    if step.sum() < 3 or (1 - step).sum() < 3 or x.size <= degree + 2:
         return float("nan")
-    fl = np.polyval(np.polyfit(phi_deg[left], np.log(y[left]), 2), 90.0)
-    fr = np.polyval(np.polyfit(phi_deg[right], np.log(y[right]), 2), 90.0)
-    return float(np.exp(fr - fl) - 1)
+    A = np.column_stack([x ** k for k in range(degree + 1)] + [step])
+    coef, *_ = np.linalg.lstsq(A, ly, rcond=None)
+    return float(np.expm1(coef[-1]))
 
 
 def fig_equator(table: Path):
@@ -63,7 +66,8 @@ def fig_equator(table: Path):
         s, phi = m["s"], m["phi_deg"]
         jumps = [equator_jump(phi, m[k]) for k in ("d_over_R", "G", "Gamma")]
         label = f"s = {s:g}" + ("" if np.isnan(jumps[1]) else
-                                f" (jump at 90°: G {100 * jumps[1]:+.2f}%)")
+                                f" (step at 90°: G {100 * jumps[1]:+.2f}%, "
+                                f"d {100 * jumps[0]:+.2f}%)")
         line, = axes[0].plot(phi, m["d_over_R"], "o", ms=3, label=label)
         axes[0].plot(phi, style_depth(m["G"], s), "-", lw=0.8, color=line.get_color())
         axes[1].plot(phi, m["G"] / s, "o", ms=3, color=line.get_color())
@@ -78,6 +82,6 @@ def fig_equator(table: Path):
         ax.set(xlabel="contact line's polar angle φ (deg; 90 = equator)", ylabel=ylabel)
     axes[0].legend(fontsize=7)
     axes[1].legend(fontsize=7)
-    fig.suptitle("Through the equator (grey line, φ = 90°); the legend gives the jump of G there")
+    fig.suptitle("Through the equator (grey line, φ = 90°); the legend gives the fitted step of G and d there")
     fig.tight_layout()
     return fig

@@ -101,7 +101,9 @@ def test_s0_small_contacts_agree_with_jkr(interp):
 def test_largest_s_approaches_the_liquid_limit(interp):
     s = interp.s_max
     assert s >= 50
-    Y = np.linspace(0.1, 0.9, 17)  # W/sigma, the contact below the equator
+    # W/sigma from 0.1 to past the equator (1: the equator in the liquid;
+    # the shipped table's s = 100 march stops at 1.65, contact line 128 deg)
+    Y = np.linspace(0.1, 1.65, 32)
     d, a, code, _ = interp.evaluate(Y * s, np.full_like(Y, s))
     assert np.all(code == INSIDE)
     np.testing.assert_allclose(d, Y, rtol=0.04)
