@@ -76,6 +76,16 @@ class SolverOptions:
                   a/R = 0.6, but d by up to 0.5% near the equator (where ln d
                   curves fast in ln A), for 35% fewer Newton iterations and
                   30% fewer factorisations.
+    energy_check_every: growth 'loading' only: sample the unloading curve
+                  (unload_samples interior states, for Gamma_work, the energy
+                  check) at every n-th recorded contact size only; the others
+                  have Gamma_work = NaN.  The states, G and d do not change
+                  (the same equilibria, solved from other starts, equal to
+                  1e-8).  The samples and their fresh factorisations are a
+                  third of a march's work: at s = 1 on the default mesh,
+                  every 4th (the default; 20 checks per march) takes the
+                  march from 44.5 s to 27.9 s (2,373 to 1,553 Newton
+                  iterations), with 1 (every size) the paper's full account.
     roll_path:    'rolling' only: 'chord' (the default) moves the segment's
                   nodes on straight lines from where they are to where the
                   rigid roll lands them; 'rigid' rotates it about the contact
@@ -110,6 +120,7 @@ class SolverOptions:
     linear_solver: str = "auto"
     growth: str = "loading"
     record_every: int = 1
+    energy_check_every: int = 4
     roll_path: str = "chord"
     roll_edges: int = 1
     refine_max: int = 0
@@ -190,6 +201,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         return result
     if not (isinstance(options.record_every, int) and options.record_every >= 1):
         raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
+    if not (isinstance(options.energy_check_every, int) and options.energy_check_every >= 1):
+        raise ValueError("energy_check_every must be an integer >= 1, "
+                         f"got {options.energy_check_every!r}")
     if options.record_every != 1 and options.growth == "rolling":
         # rolling records every edge: its cost is the roll, not an unloading
         # ('auto' applies record_every to its loading marches)
@@ -269,12 +283,13 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 k += 1
                 continue
             ns = options.unload_samples
+            check = len(rec["phi"]) % options.energy_check_every == 0
             # The unload starts from a fresh factorisation at its predictor (a
             # chord step with the loaded state's rarely descends).  Not with
             # ns = 0: Hermite's rule then takes the unloaded stiffness from
             # the unload's factorisation, so its Newton path is kept as it was.
-            unloaded = _unload(hs, bonds, loaded, rate, k_load, lu if ns == 0 else None,
-                               solve_kw)
+            unloaded = _unload(hs, bonds, loaded, rate, k_load,
+                               lu if ns == 0 and check else None, solve_kw)
             _check_no_penetration(hs, unloaded, nodes[k + 1:])
             its = carry_its + loaded.iterations + unloaded.iterations
             n_fact = carry_fact + loaded.factorizations + unloaded.factorizations + 1
@@ -289,9 +304,10 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
             # solved from a fresh factorisation there: chord steps with the
             # factorisation of either end contract only 2-3 fold per step,
             # so each sample needs one anyway.
-            rate_un = unloaded.lu.path_rate(hs.n_dofs, hs.n_nodes) \
-                if unloaded.lu is not None else rate
-            for j, dj in enumerate(deltas[1:-1], start=1):
+            if check and ns > 0:
+                rate_un = unloaded.lu.path_rate(hs.n_dofs, hs.n_nodes) \
+                    if unloaded.lu is not None else rate
+            for j, dj in enumerate(deltas[1:-1] if check else [], start=1):
                 w = j / (ns + 1)
                 guess = _hermite_path(w, loaded.delta, unloaded.delta, loaded.x, unloaded.x,
                                       rate, rate_un)
@@ -299,8 +315,12 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                 loads.append(st.load)
                 its += st.iterations
                 n_fact += st.factorizations
+            if not check:  # no energy check at this size (energy_check_every)
+                loads.extend([np.nan] * ns)
             loads.append(0.0)
-            if ns == 0:
+            if not check:
+                w_unload = np.nan
+            elif ns == 0:
                 if unloaded.factorizations:
                     k_un = unloaded.lu.stiffness
                 else:

@@ -61,7 +61,8 @@ DEFINITIONS = {
     "phi": "polar angle of the contact line on the sphere, rad (deg in /triads/phi_deg)",
     "area": "contact area on the sphere over R^2, 2 pi (1 - cos phi)",
     "Gamma": "stored energy U_E + sigma (A_gel - A_gel,0) of the unloaded state, over mu R^3",
-    "Gamma_work": "load/unload work integral (eq 10), over mu R^3",
+    "Gamma_work": "load/unload work integral (eq 10), over mu R^3; the energy check, "
+                  "NaN at sizes it skips (solver option energy_check_every)",
     "G": "energy release rate dGamma/dA over mu R",
     "load_delta": "sphere displacement delta over R on the loading curve",
     "load_P": "load P over mu R^2 on the loading curve",

@@ -33,7 +33,10 @@ def test_s0_matches_jkr_on_coarse_mesh(jkr_march):
 
 def test_work_integral_equals_stored_energy(jkr_march, liquid_march):
     for r in (jkr_march, liquid_march):
-        sel = r.a_over_R > 0.05  # past the seed, whose energy has no work integral
+        # past the seed, whose energy has no work integral, where it is
+        # computed (every 4th size: energy_check_every)
+        sel = (r.a_over_R > 0.05) & np.isfinite(r.gamma_work)
+        assert sel.sum() >= 4
         np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
 
 
@@ -50,7 +53,8 @@ def test_rows_have_the_query_names(jkr_march):
     for key in ("a_over_R", "d_over_R", "W_over_muR", "W_over_sigma", "Gamma", "G"):
         assert key in row
     assert row["W_over_sigma"] is None  # infinite at s = 0
-    assert all(np.isfinite(v) for k, v in row.items() if k != "W_over_sigma")
+    # W/sigma is infinite at s = 0; Gamma_work is NaN where the energy is not checked
+    assert all(np.isfinite(v) for k, v in row.items() if k not in ("W_over_sigma", "Gamma_work"))
 
 
 def test_recording_every_second_vertex_keeps_the_same_states(jkr_march):
@@ -66,3 +70,23 @@ def test_recording_every_second_vertex_keeps_the_same_states(jkr_march):
         run_march(0.0, 8.0, SolverOptions(record_every=0))
     with pytest.raises(ValueError, match="record_every"):
         run_march(10.0, 8.0, SolverOptions(record_every=2, growth="rolling"))
+
+
+def test_energy_check_every_fourth_size_keeps_the_states():
+    """Skipping the unloading samples (the energy check) at 3 sizes of 4
+    leaves every state, G and d as they were, and Gamma_work where it is
+    still computed; it only saves Newton work."""
+    r4 = run_march(0.0, 8.0, SolverOptions(mesh=COARSE.mesh, a_seed=COARSE.a_seed,
+                                           energy_check_every=4))
+    full = run_march(0.0, 8.0, SolverOptions(mesh=COARSE.mesh, a_seed=COARSE.a_seed,
+                                             energy_check_every=1))
+    assert np.isfinite(full.gamma_work).all()
+    assert r4.phi.size == full.phi.size
+    for f in ("a_over_R", "d_over_R", "G", "gamma_energy"):
+        np.testing.assert_allclose(getattr(r4, f), getattr(full, f), rtol=1e-8, err_msg=f)
+    checked = np.isfinite(r4.gamma_work)
+    np.testing.assert_array_equal(np.flatnonzero(checked), np.arange(0, r4.phi.size, 4))
+    np.testing.assert_allclose(r4.gamma_work[checked], full.gamma_work[checked], rtol=1e-8)
+    assert r4.newton_iterations.sum() < 0.9 * full.newton_iterations.sum()
+    with pytest.raises(ValueError, match="energy_check_every"):
+        run_march(0.0, 8.0, SolverOptions(energy_check_every=0))

@@ -45,6 +45,7 @@ def test_s0_reaches_a07_on_the_graded_mesh():
     assert r.failure is None and r.a_over_R.max() >= 0.7
     sel = past_seed(r)
     np.testing.assert_allclose(r.d_over_R[sel], jkr_depth_from_w(r.W_over_muR[sel]), rtol=0.02)
+    sel &= np.isfinite(r.gamma_work)  # checked at every 4th size (energy_check_every)
     np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
     # Below r = 0.35 R the graded mesh is the uniform one: the same answers.
     u = march(0.0, 35.0)
@@ -85,7 +86,8 @@ def test_style_eq12_at_intermediate_s(s):
 @pytest.mark.parametrize("s", [0.0, 1.0, 10.0, 50.0])
 def test_energy_balance(s):
     r = march(s, 35.0 if s == 0 else 90.0)
-    sel = past_seed(r)
+    sel = past_seed(r) & np.isfinite(r.gamma_work)  # every 4th size (energy_check_every)
+    assert sel.sum() >= 10
     np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
 
 
