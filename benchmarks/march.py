@@ -2,7 +2,7 @@
 core, with where the time goes.
 
     python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--linear-solver auto]
-                               [--out FILE.json]
+                               [--record-every 1] [--energy-check-every 4] [--out FILE.json]
 
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
@@ -47,11 +47,15 @@ def main() -> None:
     ap.add_argument("--linear-solver", default=SolverOptions().linear_solver,
                     choices=linalg.BACKENDS)
     ap.add_argument("--record-every", type=int, default=SolverOptions().record_every)
+    ap.add_argument("--energy-check-every", type=int,
+                    default=SolverOptions().energy_check_every,
+                    help="unloading samples (the energy check) at every n-th size (1: all)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
 
     opts = SolverOptions(mesh=MeshOptions(q=args.q), linear_solver=args.linear_solver,
-                         record_every=args.record_every)
+                         record_every=args.record_every,
+                         energy_check_every=args.energy_check_every)
     prof = cProfile.Profile()
     t0 = time.perf_counter()
     prof.enable()
