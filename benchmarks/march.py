@@ -18,6 +18,7 @@ import cProfile
 import io
 import json
 import pstats
+import resource
 import time
 
 from contactst.solver import MeshOptions, SolverOptions, linalg, run_march
@@ -78,6 +79,8 @@ def main() -> None:
         "newton_iterations": int(result.newton_iterations.sum()),
         "factorisations": int(result.factorizations.sum()),
         "wall_s": round(wall, 1), "failure": result.failure,
+        # peak resident memory of this process (Linux reports KiB)
+        "peak_memory_GB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20, 3),
     }
     for label, funcs in parts.items():
         n, t = stat_of(st, *funcs)

@@ -26,7 +26,7 @@ from typer.testing import CliRunner
 from contactst.cli.main import app
 from contactst.fit.core import (MIN_BEADS, BadData, Surface, fit_beads, fit_gels,
                                 fitted_curves)
-from contactst.fit.data import read_beads
+from contactst.fit.data import Beads, read_beads
 from contactst.fit.synthetic import synthetic_beads
 from contactst.query.interpolant import INSIDE, Interpolant, build_grid
 from contactst.query.table import read_marches, shipped_table
@@ -430,3 +430,39 @@ def test_spreadsheet_csv_bom_crlf_comments_and_aliases(tmp_path):
     b = read_beads(p, units="um")
     np.testing.assert_allclose(b.R, [3e-6, 10.78e-6, 30e-6])
     assert np.isnan(b.a[1]) and b.line.tolist() == [3, 4, 5]
+
+
+@pytest.mark.parametrize("W_over_sigma", [0.5, 1.5])
+def test_beads_from_held_out_fe_marches_recover_W_and_sigma(surface, W_over_sigma):
+    """The oracle here is not the query surface: each bead is a state of one
+    of the table's held-out FE marches (s = 0.005 to 70, never seen by the
+    interpolant), read along that march at W/(mu R) = (W/sigma) s, on a gel
+    of mu = 1 kPa with sigma = 40 mN/m, so R = sigma/(mu s) runs from 8 mm
+    to 0.57 um.  At W/sigma = 1.5 the two smallest beads sink past the
+    equator (contact lines near 110 and 120 deg).  No noise: what is left is
+    the query's interpolation error (< 1% in d and a on these marches), so
+    W and sigma must come back within 1%."""
+    held = read_marches(shipped_table(), "holdout")
+    mu, sigma = 1e3, 0.040
+    R, d, a = [], [], []
+    for s in np.unique(held.s):
+        k = held.s == s
+        X = W_over_sigma * s
+        lw = np.log(held.W_over_muR[k])
+        if not lw.min() <= np.log(X) <= lw.max():
+            continue  # past that march's reach (s = 3 at W/sigma = 1.5)
+        o = np.argsort(lw)
+        along = lambda y: np.exp(np.interp(np.log(X), lw[o], np.log(y[k][o])))  # noqa: E731
+        Rb = sigma / (mu * s)
+        R.append(Rb)
+        d.append(along(held.d_over_R) * Rb)
+        a.append(np.sin(np.radians(along(held.phi_deg))) * Rb)  # a turns over: go by phi
+    n = len(R)
+    assert n >= 5
+    beads = Beads(R=np.array(R), d=np.array(d), a=np.array(a), d_err=np.full(n, np.nan),
+                  a_err=np.full(n, np.nan), mu=np.full(n, mu), gel=np.full(n, "", dtype=object),
+                  line=np.arange(n) + 2)
+    r = fit_beads(beads, surface)
+    assert r.n_used == n
+    assert abs(r.W / (W_over_sigma * sigma) - 1) < 0.01, r.W
+    assert abs(r.sigma / sigma - 1) < 0.01, r.sigma
