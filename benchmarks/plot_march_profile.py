@@ -57,7 +57,7 @@ def main() -> None:
                 f"{r['factorisations']} LU", va="center", fontsize=8)
     ax.set_yticks(range(len(labels)), labels, fontsize=8)
     ax.invert_yaxis()
-    ax.set_xlim(0, max(left) * 1.45)
+    ax.set_xlim(0, max(left) * 1.8)
     ax.set_xlabel("wall time of one march, s (one core)")
     r0 = reports[0]
     ax.set_title(f"One march: s = {r0['s']:g}, q = {r0['q']:g}, {r0['unknowns']:,} unknowns, "
