@@ -2,6 +2,7 @@
 #   make test      fast tests            make slow     verification marches (tens of minutes)
 #   make table     the shipped table     make figures  the paper's figures from it
 #   make bench     march benchmark       make bench-sweep / bench-query
+#   make bench-profile  the march before/after, with its figure
 #   make bench-peer  the flat punch against NGSolve (needs the bench extra)
 PYTHON ?= python
 CONTACTST ?= contactst
@@ -14,7 +15,7 @@ TABLE_WORK := data/.contactst-table.work.h5
 TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
 FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png equator.png)
 
-.PHONY: install test slow bench bench-sweep bench-query bench-peer table table-check figures
+.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check figures
 
 install:
 	$(PYTHON) -m pip install -e '.[test,plot]'
@@ -27,6 +28,17 @@ slow:
 
 bench:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
+
+# The march before/after: SuperLU, PARDISO with the energy check at every
+# size, and the default (every 4th); about 5 minutes on one core.
+bench-profile:
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --linear-solver superlu --energy-check-every 1 --out benchmarks/march-superlu-result.json
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --energy-check-every 1 --out benchmarks/march-check-every-size-result.json
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
+	$(PYTHON) benchmarks/plot_march_profile.py "SuperLU (before)=benchmarks/march-superlu-result.json" \
+	  "MKL PARDISO, energy check at every size=benchmarks/march-check-every-size-result.json" \
+	  "PARDISO, energy check at every 4th size (now)=benchmarks/march-result.json" \
+	  --out docs/figures/march-profile.png
 
 bench-sweep:
 	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json
