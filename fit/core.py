@@ -19,7 +19,7 @@ fit repeated; percentile intervals).  Identifiability is judged by the
 profile likelihood (the other parameter re-optimised at each value): the set
 of values whose SSR exceeds the optimum by less than q^2 s^2 (q the same
 quantile).  A parameter whose interval (Jacobian, bootstrap or profile)
-reaches a prior bound or spans more than a factor MAX_SPAN (10) is reported
+reaches a prior bound or spans more than a factor MAX_SPAN (10, fit/intervals.py) is reported
 as unconstrained, with only the one-sided bound the profile gives; one that
 spans more than POOR_SPAN (2) is reported with its value and interval, as
 poorly constrained.
@@ -47,18 +47,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contactst.query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, INSIDE, S_TOO_LARGE,
-                                         S_TOO_SMALL, Interpolant, contact_radius, phi_flat,
-                                         v_limits, v_of)
-from contactst.theory import style_depth
+from contactst.query.interpolant import INSIDE
 
 from .data import Beads
+from .intervals import DIFF_STEP, identifiability, jacobian, profile_set
+from .surface import Surface
 
 PRIOR = (1e-4, 1.0)          # N/m, default prior range of W and of sigma
 LEVEL = 0.95
-POOR_SPAN = 2.0              # a 95% interval wider than this factor: "poorly constrained"
-MAX_SPAN = 10.0              # ... wider than this, or reaching a prior bound: "unconstrained"
-DIFF_STEP = 1e-4             # relative finite-difference step in (ln W, ln sigma)
 MIN_OBSERVATIONS = 3         # two parameters need at least one degree of freedom
 MIN_BEADS = 2
 PARAMS = ("W", "sigma")
@@ -70,57 +66,6 @@ class FitError(ValueError):
 
 class BadData(FitError):
     """The input itself cannot be fitted (too few values, inconsistent uncertainties): bad input."""
-
-
-class Surface:
-    """The query's FE surface for the fit: vectorised d/R, a/R, and a smooth
-    continuation past the table's reach used only while iterating."""
-
-    def __init__(self, interp: Interpolant):
-        from scipy.interpolate import RegularGridInterpolator
-
-        self.interp = interp
-        g = interp.grid
-        # The same bilinear reading of the same grid as Interpolant.evaluate
-        # inside the reach; outside, the coordinates are clipped to the grid.
-        self._cd = RegularGridInterpolator((g.u, g.v), g.c_d, method="linear")
-        self._cphi = RegularGridInterpolator((g.u, g.v), g.c_phi, method="linear")
-        self._box = (g.u[0], g.u[-1], g.v[0], g.v[-1])
-
-    def continued(self, X, s):
-        """d/R, a/R: the FE surface inside the reach, continued smoothly
-        beyond it (a/R = sin phi, as in Interpolant.evaluate)."""
-        X, s = np.broadcast_arrays(np.asarray(X, float), np.asarray(s, float))
-        u0, u1, v0, v1 = self._box
-        pts = np.column_stack([np.clip(np.log(X).ravel(), u0, u1),
-                               np.clip(v_of(s, X).ravel(), v0, v1)])
-        d = style_depth(X, s) * np.exp(self._cd(pts).reshape(X.shape))
-        a = contact_radius(phi_flat(d), self._cphi(pts).reshape(X.shape))
-        return d, a
-
-    def reach(self, X, s):
-        """The table's limit codes (INSIDE = 0: the table answers)."""
-        _, _, code, _ = self.interp.evaluate(X, s)
-        return code
-
-    def reason(self, code: int, X: float, s: float) -> str:
-        """Why the table has no answer at W/(mu R) = X, s (a limit code)."""
-        g = self.interp.grid
-        j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
-        lo, hi = (float(np.exp(v)) for v in self.interp.limits(s))
-        here = f"W/(mu R) = {X:.3g} at s = sigma/(mu R) = {s:.3g}"
-        if code == BEYOND_LARGEST:
-            return (f"past the largest computed contact: {here}, where the table reaches "
-                    f"W/(mu R) = {hi:.3g} (its march at s = {g.march_s[j]:g} reaches "
-                    f"a/R = {g.march_a_hi[j]:.3g}, contact line at {g.march_phi_hi[j]:.0f} deg)")
-        if code == BELOW_SMALLEST:
-            return (f"below the smallest computed contact: {here}, where the table starts at "
-                    f"W/(mu R) = {lo:.3g} (a/R about {g.march_a_lo[j]:.3g})")
-        if code == S_TOO_LARGE:
-            return f"{here}: s beyond the table's largest s = {g.march_s[-1]:g}"
-        if code == S_TOO_SMALL:
-            return f"{here}: s below the table's smallest s = {g.march_s[0]:g}"
-        return "inside"
 
 
 @dataclass
@@ -214,7 +159,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         scale2 = ssr / dof
         q = float(stats.t.ppf(0.5 + level / 2, dof))
         chi2 = chi2_p = None
-    J = _jacobian(resid, best, lb, ub)
+    J = jacobian(resid, best, lb, ub)
     JTJ = J.T @ J
     with np.errstate(divide="ignore", invalid="ignore"):
         cond = float(np.linalg.cond(JTJ))
@@ -244,13 +189,13 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         ci_method = "bootstrap"
         ci_detail = f"bootstrap: {bootstrap} residual resamples, percentile"
     threshold = ssr + q * q * scale2
-    profile = {k: _profile(i, best, resid, ssr, threshold, lb, ub, se[i])
+    profile = {k: profile_set(i, best, resid, ssr, threshold, lb, ub, se[i])
                for i, k in enumerate(PARAMS)}
 
     prior = {"W": tuple(prior_W), "sigma": tuple(prior_sigma)}
     status, statement = {}, {}
     for i, k in enumerate(PARAMS):
-        status[k], statement[k] = _identifiability(k, np.exp(best[i]), ci_ln[k], profile[k],
+        status[k], statement[k] = identifiability(k, np.exp(best[i]), ci_ln[k], profile[k],
                                                    lb[i], ub[i], level)
     starts_agree, note = _compare_starts(starts, ssr)
     notes = []
@@ -500,117 +445,6 @@ def _multistart(b, obs, surface, starts, lb, ub, used):
     if best is None:
         raise FitError("the model has no answer at any start (check the units and the modulus)")
     return best, starts
-
-
-def _jacobian(fun, x, lb, ub, h=1e-3):
-    """Central differences in (ln W, ln sigma), step 1e-3: small against the
-    bilinear grid's cells (0.03 in ln W/(mu R)), so the slope is a cell's
-    (or the mean of two at a kink), large against rounding; one-sided at a
-    bound."""
-    r0 = fun(x)
-    J = np.empty((r0.size, x.size))
-    for i in range(x.size):
-        hi, lo = min(x[i] + h, ub[i]), max(x[i] - h, lb[i])
-        xp, xm = x.copy(), x.copy()
-        xp[i], xm[i] = hi, lo
-        J[:, i] = (fun(xp) - fun(xm)) / (hi - lo)
-    return J
-
-
-def _profile(i, best, fun, ssr, threshold, lb, ub, se):
-    """The set {theta_i : min over the other parameter of SSR <= threshold},
-    by walking out from the optimum in growing steps, then bisecting the
-    crossing (brentq).  Returns (lo, hi, reaches lb, reaches ub) in ln."""
-    from scipy.optimize import brentq, least_squares
-
-    j = 1 - i
-    cache = {}
-
-    def excess(t):
-        if t in cache:
-            return cache[t][0]
-        # warm start from the nearest value already profiled
-        near = min(cache, key=lambda k: abs(k - t)) if cache else None
-        xj0 = cache[near][1] if near is not None else best[j]
-
-        def f1(xj):
-            x = np.empty(2)
-            x[i], x[j] = t, xj[0]
-            return fun(x)
-        x0 = float(np.clip(xj0, lb[j] + 1e-12, ub[j] - 1e-12))
-        if not np.all(np.isfinite(f1([x0]))):
-            # no answer there (past engulfment, say): the best finite value
-            # of a coarse scan over the prior range
-            scan = [(float(np.sum(f1([g]) ** 2)), g) for g in np.linspace(lb[j], ub[j], 25)[1:-1]]
-            scan = [sg for sg in scan if np.isfinite(sg[0])]
-            if not scan:
-                cache[t] = (np.inf, xj0)
-                return np.inf
-            x0 = min(scan)[1]
-        res = least_squares(f1, [x0], bounds=([lb[j]], [ub[j]]), diff_step=DIFF_STEP, xtol=1e-6,
-                            ftol=1e-10)
-        val = 2 * res.cost - threshold if np.all(np.isfinite(res.fun)) else np.inf
-        cache[t] = (val, res.x[0])
-        return val
-
-    cache[best[i]] = (ssr - threshold, best[j])  # the optimum
-    out = []
-    for direction, bound in ((-1, lb[i]), (+1, ub[i])):
-        step = max(min(se, 1.0) if np.isfinite(se) else 1.0, 0.02)
-        t_in = best[i]
-        reached = False
-        while True:
-            t = best[i] + direction * step
-            if direction * (t - bound) >= 0:
-                t = bound
-            if excess(t) > 0:
-                out.append(brentq(excess, t_in, t, xtol=1e-3) if t != t_in else t)
-                break
-            if t == bound:
-                out.append(bound)
-                reached = True
-                break
-            t_in, step = t, step * 2
-        out.append(reached)
-    lo, reach_lo, hi, reach_hi = out
-    return lo, hi, reach_lo, reach_hi
-
-
-def _identifiability(name, value, ci_ln, prof, lb, ub, level):
-    """'constrained' or a one-sided / no bound, and the sentence saying so."""
-    sym = "sigma" if name == "sigma" else "W"
-    lo_p, hi_p, at_lo, at_hi = prof
-    span_ci = np.exp(ci_ln[1] - ci_ln[0])
-    span_p = np.exp(hi_p - lo_p)
-    ci_at_lo, ci_at_hi = ci_ln[0] <= lb + 1e-9, ci_ln[1] >= ub - 1e-9
-    pct = f"{100 * level:g}%"
-    mN = lambda v: f"{v * 1e3:.3g} mN/m"  # noqa: E731
-    span = max(span_ci, span_p)
-    if not (at_lo or at_hi or ci_at_lo or ci_at_hi) and span <= MAX_SPAN:
-        if span <= POOR_SPAN:
-            return "constrained", f"{sym} = {mN(value)}"
-        return ("poorly constrained",
-                f"{sym} = {mN(value)}, poorly constrained: its {pct} interval spans a factor "
-                f"{span:.3g} (more than {POOR_SPAN:g})")
-    edge = " (the JKR limit, sigma -> 0)" if name == "sigma" else ""
-    if (at_lo or ci_at_lo) and not (at_hi or ci_at_hi):
-        return ("upper bound",
-                f"{sym} < {mN(np.exp(hi_p))} ({pct} upper bound, profile likelihood); "
-                f"unconstrained from below: the data are consistent with {sym} down to the "
-                f"prior's lower bound {mN(np.exp(lb))}{edge}")
-    if (at_hi or ci_at_hi) and not (at_lo or ci_at_lo):
-        return ("lower bound",
-                f"{sym} > {mN(np.exp(lo_p))} ({pct} lower bound, profile likelihood); "
-                f"unconstrained from above: the data are consistent with {sym} up to the "
-                f"prior's upper bound {mN(np.exp(ub))}")
-    if (at_lo or ci_at_lo) and (at_hi or ci_at_hi):
-        return ("unconstrained",
-                f"{sym} unconstrained: the data allow any {sym} in the prior range "
-                f"{mN(np.exp(lb))} to {mN(np.exp(ub))}")
-    return ("unconstrained",
-            f"{sym} unconstrained: the {pct} interval spans a factor {span:.3g} "
-            f"({mN(np.exp(lo_p))} to {mN(np.exp(hi_p))}, profile likelihood), more than "
-            f"{MAX_SPAN:g}; no value is reported")
 
 
 def _compare_starts(starts, ssr):
