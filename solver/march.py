@@ -28,6 +28,7 @@ from .equilibrium import (ConvergenceError, LinearContext, State, fixed_contact_
                           solve_state)
 from .halfspace import HalfSpace
 from .mesh import MeshOptions
+from .remesh import RemeshOptions
 from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
@@ -94,6 +95,12 @@ class SolverOptions:
                   max_edge R in the current configuration.
     admissible:   'rolling' only: Newton's line search rejects iterates
                   that fold a cell (min J <= 0 at a quadrature point).
+    remesh:       'rolling' only: None (the default), or a
+                  remesh.RemeshOptions: the tip is remeshed in the current
+                  configuration (solver/remesh.py) when a roll fails (back to
+                  the last equilibrium, then roll again), and before a roll
+                  when the next edge is long or the tip cells are distorted
+                  (an experiment for issue 6, docs/past-equator-notes.md).
     nodal_guard:  'rolling' only (on by default): a state is accepted only if
                   J > 0 at the P2 nodes too, besides J >= 0.05 at the
                   quadrature points: a P2 cell can fold at a corner while its
@@ -116,6 +123,7 @@ class SolverOptions:
     max_edge: float | None = None
     admissible: bool = False
     nodal_guard: bool = True
+    remesh: RemeshOptions | None = None
 
     def as_dict(self) -> dict:
         d = asdict(self)

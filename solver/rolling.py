@@ -215,6 +215,54 @@ def _refined(hs: HalfSpace, saved, state: State, ahead: np.ndarray, options: Sol
     return new, bonds, st, dict(solve_kw, linear=linear), profile_nodes, entry
 
 
+def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_kw: dict,
+              profile_nodes: np.ndarray, step: int, reason: str):
+    """Current-configuration remesh of the tip (solver/remesh.py) at the last
+    equilibrium (bonded set `saved`), the state transferred and re-solved at
+    zero load.  Returns what _refined does."""
+    from .remesh import map_nodes, remesh_tip, tip_min_nodal_jacobian
+    from .remesh import transfer as pull_back
+    ro = options.remesh
+    try:
+        arrays, patch, entry = remesh_tip(hs, state.x, saved[0], ro)
+        new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
+        x = pull_back(hs, state.x, new, patch)
+        bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
+        bonds.bond(map_nodes(hs.X, new.X, saved[0]), saved[1])
+        profile_nodes = map_nodes(hs.X, new.X, profile_nodes, among=new.surface_nodes)
+    except ValueError as err:
+        raise ConvergenceError(f"remesh: {err}") from err
+    x = bonds.expand(bonds.restrict(x, state.delta), x)
+    linear = LinearContext(new, options.linear_solver)
+    kw = dict(solve_kw, linear=linear)
+    xc = sphere_centre(state.delta) + saved[1][-1]
+    e_old = hs.energy(state.x)
+    entry.update(step=step, reason=reason, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+                 energy_old=e_old, energy_transfer=new.energy(x),
+                 min_J_nodes_old=float(tip_min_nodal_jacobian(hs, state.x, xc, ro.radius)),
+                 min_J_nodes_transfer=float(tip_min_nodal_jacobian(new, x, xc, ro.radius)),
+                 n_dofs=int(new.n_dofs))
+    st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
+    entry.update(energy_new=float(new.energy(st.x)), delta_old=float(state.delta),
+                 delta_new=float(st.delta),
+                 min_J_nodes_new=float(tip_min_nodal_jacobian(new, st.x, xc, ro.radius)))
+    return new, bonds, st, kw, profile_nodes, entry
+
+
+def _remesh_trigger(hs: HalfSpace, state: State, bonds: BondedSet, node: int, ro) -> str | None:
+    """Why the accepted state should be remeshed before the next roll, if so."""
+    from .remesh import tip_min_nodal_jacobian
+    ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
+    length = float(np.hypot(*(ends[1] - ends[0])))
+    if ro.edge_max is not None and length > ro.edge_max:
+        return f"next edge {length:.3f} R long"
+    if ro.j_trigger is not None:
+        j = tip_min_nodal_jacobian(hs, state.x, ends[0], ro.radius)
+        if j < ro.j_trigger:
+            return f"min nodal J {j:.3f} at the tip"
+    return None
+
+
 def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                       options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
     """March the contact at zero load from the seed to the contact angle phi_max_deg."""
@@ -243,6 +291,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
     remesh_log = []  # one entry per refinement (solver/refine.py)
     quality = []     # per recorded state: min J at the quadrature points, at the P2 nodes
     tries = 0        # refinements at the current contact step
+    pre_remeshed = False  # the accepted state was looked at for a remesh (options.remesh)
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
         # surface nodes alternate vertex, mid-side, vertex, ...).
@@ -250,6 +299,21 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
         group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
         node = group[-1]
         saved = (bonds.nodes.copy(), bonds.offsets.copy())
+        if options.remesh is not None and not pre_remeshed:
+            pre_remeshed = True  # one look per accepted state
+            why = _remesh_trigger(hs, state, bonds, node, options.remesh)
+            if why is not None:
+                try:
+                    hs, bonds, state, solve_kw, profile_nodes, entry = _remeshed(
+                        hs, saved, state, options, solve_kw, profile_nodes, k, why)
+                except ConvergenceError as err2:
+                    # keep the old mesh and roll on it
+                    remesh_log.append(dict(step=k, reason=why, failed=str(err2)))
+                else:
+                    remesh_log.append(entry)
+                    nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
+                    k = int(np.nonzero(nodes == bonds.nodes[-1])[0][0]) + 1
+                    continue
         if options.max_edge is not None and tries < options.refine_max:
             ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
             if np.hypot(*(ends[1] - ends[0])) > options.max_edge:
@@ -273,6 +337,21 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                                               path=options.roll_path)
             _check_no_penetration(hs, new_state, nodes[k + group.size:])
         except ConvergenceError as err:
+            if options.remesh is not None and tries < options.remesh.max_tries:
+                # Back to the last equilibrium, remesh the tip in the current
+                # configuration, roll again.
+                tries += 1
+                try:
+                    hs, bonds, state, solve_kw, profile_nodes, entry = _remeshed(
+                        hs, saved, state, options, solve_kw, profile_nodes, k, str(err))
+                except ConvergenceError as err2:
+                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
+                               f"remesh {tries} failed: {err2}")
+                    break
+                remesh_log.append(entry)
+                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
+                k = int(np.nonzero(nodes == bonds.nodes[-1])[0][0]) + 1
+                continue
             if tries < options.refine_max:
                 # Never invert silently, never stop without trying: go back to
                 # the last equilibrium (before this roll), refine the cells
@@ -296,6 +375,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
             break
         state = new_state
         tries = 0
+        pre_remeshed = False
         work += w
         carry_its, carry_fact = its, n_fact
         phi = polar_angle(bonds.offsets[-1])

@@ -1,0 +1,452 @@
+"""Current-configuration remesh of the contact-line tip ("pull-back remeshing").
+
+Why (issue 6, docs/past-equator-notes.md, section 9).  Past the equator the
+free surface just ahead of the contact line is stretched several-fold, so
+cells that are isotropic in the reference are slivers in the current
+configuration, and one rolled edge covers 8-14 deg of phi.  Refining the
+reference (refine.py) only squeezes more slivers into the wedge.  Here the
+cells are made where the deformation is: in the current configuration.
+
+A state is the map X -> x = X + u(X) (P2 on straight reference cells) and
+the pressure (P1).  For a patch of cells around the contact line:
+
+1. the patch's boundary (old vertices and edges, so the rest of the mesh is
+   untouched and stays conforming) is drawn in the current configuration,
+   and the free-surface edges inside the patch ahead of the contact line are
+   split at points chosen by current arc length (their reference positions
+   by the old surface edge's own quadratic map: exactly on z = 0);
+2. Triangle meshes the patch in the current configuration, graded from
+   size h at the contact line;
+3. every new interior vertex gets its reference position by inverting the
+   old map: Newton in the curved P2 image of each old patch cell
+   (`invert`), the cell whose local coordinates come out inside wins;
+4. the new reference mesh (straight cells: skinny in the reference, good in
+   the current configuration) is checked (all cells positively oriented in
+   the reference) and handed to HalfSpace(arrays=...) unchanged: the
+   total-Lagrangian machinery does not know it was remeshed;
+5. u and p are transferred by evaluating the old fields at the new nodes'
+   reference positions (`transfer`): nodes that already existed keep their
+   values bit for bit; a new cell that lies inside one old cell reproduces
+   the old field exactly (P2 restricted to a sub-triangle is P2), one that
+   straddles old edges interpolates it.
+
+The bonded set is kept: the bonded surface edges are patch boundary that is
+never split, so the bonded nodes keep their reference positions and their
+offsets on the sphere.  Triangle is the optional extra `remesh`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .halfspace import HalfSpace
+
+
+@dataclass(frozen=True)
+class RemeshOptions:
+    """Options of the tip remesh (lengths in R, in the current configuration).
+
+    max_tries:  remeshes per contact step after a failed roll (back to the
+                last accepted state, remesh, roll again).
+    radius:     the patch: cells with a vertex within this distance of the
+                contact line.
+    h:          target edge length at the contact line.
+    grade:      the target length grows as h + grade * distance.
+    min_angle:  Triangle's quality bound (deg).
+    j_trigger:  remesh before a roll when the accepted state's min nodal J in
+                the patch is below this (None: never for that reason).
+    edge_max:   remesh before a roll when the next free surface edge is
+                longer than this (None: never for that reason).
+    """
+
+    max_tries: int = 2
+    radius: float = 0.3
+    h: float = 0.03
+    grade: float = 0.5
+    min_angle: float = 28.0
+    j_trigger: float | None = 0.3
+    edge_max: float | None = 0.06
+
+
+# --- P2 / P1 on the reference triangle (skfem's node order: vertices, then
+# the edges (0, 1), (1, 2), (0, 2)) ---------------------------------------------
+
+def p2_shape(xi: np.ndarray, eta: np.ndarray):
+    """Values (6, ...) and derivatives d/dxi, d/deta (6, ...) of the P2 basis."""
+    l0, l1, l2 = 1.0 - xi - eta, xi, eta
+    N = np.array([l0 * (2 * l0 - 1), l1 * (2 * l1 - 1), l2 * (2 * l2 - 1),
+                  4 * l0 * l1, 4 * l1 * l2, 4 * l0 * l2])
+    zero = np.zeros_like(xi)
+    dxi = np.array([-(4 * l0 - 1), 4 * l1 - 1, zero, 4 * (l0 - l1), 4 * l2, -4 * l2])
+    deta = np.array([-(4 * l0 - 1), zero, 4 * l2 - 1, -4 * l1, 4 * l1, 4 * (l0 - l2)])
+    return N, dxi, deta
+
+
+def _cell_data(hs: HalfSpace, x: np.ndarray, cells: np.ndarray):
+    """Current positions (2, 6, C) of the P2 nodes of `cells`, and the
+    reference vertices (2, 3, C)."""
+    ed = hs.bulk.ub.element_dofs[:, cells]                      # (6, C)
+    n = hs.n_nodes
+    cur = np.array([hs.X[0, ed] + x[ed], hs.X[1, ed] + x[ed + n]])
+    ref = hs.mesh.p[:, hs.mesh.t[:, cells]]
+    return cur, ref
+
+
+def invert(hs: HalfSpace, x: np.ndarray, cells: np.ndarray, targets: np.ndarray,
+           tol: float = 1e-9, iters: int = 30):
+    """Reference positions (2, M) of the current points `targets` (2, M):
+    for every point and every candidate old cell, Newton on the cell's P2 map
+    x(xi, eta) = target; the cell whose local coordinates come out inside it
+    (largest smallest barycentric) wins.  Points found in no cell (they lie
+    between a curved old edge and its chord) take the best cell with their
+    local coordinates clamped into it.  Returns X, the winning cell, and
+    the amount by which each point was outside (0 when found)."""
+    cur, ref = _cell_data(hs, x, cells)
+    M, C = targets.shape[1], cells.size
+    xi = np.full((M, C), 1 / 3)
+    eta = np.full((M, C), 1 / 3)
+    tx, tz = targets[0][:, None], targets[1][:, None]
+    ok = np.ones((M, C), dtype=bool)
+    for _ in range(iters):
+        N, dxi, deta = p2_shape(xi, eta)                         # (6, M, C)
+        fx = np.einsum("amc,ac->mc", N, cur[0]) - tx
+        fz = np.einsum("amc,ac->mc", N, cur[1]) - tz
+        a = np.einsum("amc,ac->mc", dxi, cur[0])
+        b = np.einsum("amc,ac->mc", deta, cur[0])
+        c = np.einsum("amc,ac->mc", dxi, cur[1])
+        d = np.einsum("amc,ac->mc", deta, cur[1])
+        det = a * d - b * c
+        good = np.abs(det) > 1e-300
+        det = np.where(good, det, 1.0)
+        dxi_ = np.where(good, (d * fx - b * fz) / det, 0.0)
+        deta_ = np.where(good, (-c * fx + a * fz) / det, 0.0)
+        xi = np.clip(xi - dxi_, -2.0, 3.0)
+        eta = np.clip(eta - deta_, -2.0, 3.0)
+        if max(np.abs(dxi_).max(), np.abs(deta_).max()) < 1e-14:
+            break
+    N, _, _ = p2_shape(xi, eta)
+    res = np.hypot(np.einsum("amc,ac->mc", N, cur[0]) - tx,
+                   np.einsum("amc,ac->mc", N, cur[1]) - tz)
+    ok &= res < tol * max(1.0, float(np.abs(targets).max()))
+    lam = np.minimum(np.minimum(xi, eta), 1 - xi - eta)
+    score = np.where(ok, lam, -np.inf)
+    best = np.argmax(score, axis=1)
+    rows = np.arange(M)
+    outside = np.maximum(-score[rows, best], 0.0)
+    found = np.isfinite(score[rows, best])
+    if not found.all():
+        raise ValueError(f"{np.sum(~found)} remesh points are in no patch cell")
+    bxi, beta = xi[rows, best], eta[rows, best]
+    # clamp the few that lie just outside (between a curved edge and its chord)
+    bxi, beta = np.clip(bxi, 0, 1), np.clip(beta, 0, 1)
+    s = bxi + beta
+    over = s > 1
+    bxi[over], beta[over] = bxi[over] / s[over], beta[over] / s[over]
+    r = ref[:, :, best]                                          # (2, 3, M)
+    X = r[:, 0] + bxi * (r[:, 1] - r[:, 0]) + beta * (r[:, 2] - r[:, 0])
+    return X, cells[best], outside
+
+
+def evaluate(hs: HalfSpace, x: np.ndarray, X: np.ndarray, cells: np.ndarray):
+    """u (2, M) (P2) and p (M,) (P1) of the state x at the reference points
+    X (2, M), each in the given cell (points on the cell's boundary are fine)."""
+    p, t = hs.mesh.p, hs.mesh.t[:, cells]
+    v0, v1, v2 = p[:, t[0]], p[:, t[1]], p[:, t[2]]
+    e1, e2, w = v1 - v0, v2 - v0, X - v0
+    det = e1[0] * e2[1] - e1[1] * e2[0]
+    xi = (w[0] * e2[1] - w[1] * e2[0]) / det
+    eta = (e1[0] * w[1] - e1[1] * w[0]) / det
+    N, _, _ = p2_shape(xi, eta)                                  # (6, M)
+    ed = hs.bulk.ub.element_dofs[:, cells]
+    n = hs.n_nodes
+    u = np.array([np.sum(N * x[ed], axis=0), np.sum(N * x[ed + n], axis=0)])
+    pd = hs.bulk.pb.element_dofs[:, cells] + 2 * n
+    L = np.array([1 - xi - eta, xi, eta])
+    return u, np.sum(L * x[pd], axis=0)
+
+
+def locate(hs: HalfSpace, cells: np.ndarray, X: np.ndarray):
+    """The cell of `cells` that holds each reference point (largest smallest
+    barycentric coordinate; a point on a shared edge takes either)."""
+    p, t = hs.mesh.p, hs.mesh.t[:, cells]
+    v0, v1, v2 = p[:, t[0]], p[:, t[1]], p[:, t[2]]           # (2, C)
+    e1, e2 = v1 - v0, v2 - v0
+    det = e1[0] * e2[1] - e1[1] * e2[0]
+    w0 = X[0][:, None] - v0[0][None]
+    w1 = X[1][:, None] - v0[1][None]
+    xi = (w0 * e2[1] - w1 * e2[0]) / det
+    eta = (e1[0] * w1 - e1[1] * w0) / det
+    lam = np.minimum(np.minimum(xi, eta), 1 - xi - eta)
+    best = np.argmax(lam, axis=1)
+    worst = lam[np.arange(X.shape[1]), best]
+    if worst.min() < -1e-9:
+        raise ValueError(f"a new node lies outside the patch (barycentric {worst.min():.2e})")
+    return cells[best]
+
+
+def transfer(hs_old: HalfSpace, x_old: np.ndarray, hs_new: HalfSpace, patch: np.ndarray,
+             tol: float = 1e-9) -> np.ndarray:
+    """The state x_old of hs_old at the nodes of hs_new: copied where a node
+    was there before (same reference position), else evaluated in the old
+    patch cell that holds the node's reference position."""
+    X_old, X_new = hs_old.X, hs_new.X
+    n_old, n_new = hs_old.n_nodes, hs_new.n_nodes
+    dist, idx = cKDTree(X_old.T).query(X_new.T)
+    same = dist <= tol * np.maximum(1.0, np.hypot(*X_new))
+    x = np.zeros(hs_new.n_dofs)
+    x[:n_new][same] = x_old[idx[same]]
+    x[n_new:2 * n_new][same] = x_old[n_old + idx[same]]
+    new = np.nonzero(~same)[0]
+    if new.size:
+        cells = locate(hs_old, patch, X_new[:, new])
+        u, _ = evaluate(hs_old, x_old, X_new[:, new], cells)
+        x[new], x[n_new + new] = u[0], u[1]
+    P_old, P_new = hs_old.mesh.p, hs_new.mesh.p
+    dist, idx = cKDTree(P_old.T).query(P_new.T)
+    same = dist <= tol * np.maximum(1.0, np.hypot(*P_new))
+    x[2 * n_new:][same] = x_old[2 * n_old + idx[same]]
+    new = np.nonzero(~same)[0]
+    if new.size:
+        cells = locate(hs_old, patch, P_new[:, new])
+        _, pv = evaluate(hs_old, x_old, P_new[:, new], cells)
+        x[2 * n_new + new] = pv
+    x[hs_new.fixed_dofs] = 0.0
+    return x
+
+
+# --- the patch -------------------------------------------------------------------
+
+def _edges_of(t: np.ndarray) -> np.ndarray:
+    """(3C, 2) sorted vertex pairs of the cells' edges (local edges 01, 12, 20)."""
+    e = np.concatenate([t[[0, 1]].T, t[[1, 2]].T, t[[2, 0]].T])
+    return np.sort(e, axis=1)
+
+
+def select_patch(hs: HalfSpace, x: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """Cells with a vertex within `radius` (current) of `centre`, closed so
+    that the patch is a disc: cells with two edges on it are added, and so
+    are the fans of vertices where the boundary pinches."""
+    p, t = hs.mesh.p, hs.mesh.t
+    nv = p.shape[1]
+    pos = hs.positions(x, np.arange(nv))                       # vertices come first
+    near = np.hypot(*(pos - centre).T) < radius
+    mask = near[t].any(axis=0)
+    cell_edges = _edges_of(t).reshape(3, -1, 2)                  # (3, E, 2)
+    key = cell_edges[..., 0] * nv + cell_edges[..., 1]           # (3, E)
+    for _ in range(20):
+        keys_in = key[:, mask].ravel()
+        u, c = np.unique(keys_in, return_counts=True)
+        bnd = set(u[c == 1].tolist())
+        # a cell outside with two of its edges on the boundary: add it
+        hits = np.isin(key, list(bnd)) & ~mask[None]
+        add = hits.sum(axis=0) >= 2
+        # pinched boundary vertices (more than two boundary edges)
+        b = np.array(sorted(bnd), dtype=np.int64)
+        deg = np.bincount(np.concatenate([b // nv, b % nv]), minlength=nv)
+        pinched = np.nonzero(deg > 2)[0]
+        if pinched.size:
+            add |= np.isin(t, pinched).any(axis=0) & ~mask
+        if not add.any():
+            break
+        mask |= add
+    return np.nonzero(mask)[0]
+
+
+def _ccw(p: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The cells `t` (3, C) with their vertices in counter-clockwise order."""
+    p0, p1, p2 = (p[:, t[k]] for k in range(3))
+    cw = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) < 0
+    t = t.copy()
+    t[1, cw], t[2, cw] = t[2, cw].copy(), t[1, cw].copy()
+    return t
+
+
+def _boundary_loop(t_patch: np.ndarray, nv: int) -> np.ndarray:
+    """The patch boundary as one closed loop of vertex indices (counter-
+    clockwise in the reference: the cells must be)."""
+    directed = np.concatenate([t_patch[[0, 1]].T, t_patch[[1, 2]].T, t_patch[[2, 0]].T])
+    und = np.sort(directed, axis=1)
+    keys = und[:, 0] * nv + und[:, 1]
+    u, c = np.unique(keys, return_counts=True)
+    onb = np.isin(keys, u[c == 1])
+    nxt = {int(a): int(b) for a, b in directed[onb]}
+    if len(nxt) != int(onb.sum()):
+        raise ValueError("the patch boundary is not a simple loop")
+    start = next(iter(nxt))
+    loop = [start]
+    while True:
+        v = nxt[loop[-1]]
+        if v == start:
+            break
+        loop.append(v)
+        if len(loop) > len(nxt):
+            raise ValueError("the patch boundary is not a simple loop")
+    if len(loop) != len(nxt):
+        raise ValueError("the patch has holes or several pieces")
+    return np.array(loop)
+
+
+def _surface_split(hs: HalfSpace, x: np.ndarray, edge: np.ndarray, lengths) -> tuple:
+    """Split points of the surface edge (left, mid, right P2 nodes) so that
+    the pieces have about the current lengths `lengths(distance)`.  Returns
+    the reference r and the current positions of the interior split points."""
+    xs = np.linspace(0.0, 1.0, 401)
+    N = np.array([2 * (xs - 0.5) * (xs - 1), 4 * xs * (1 - xs), 2 * xs * (xs - 0.5)])
+    pos = hs.positions(x, edge)                                 # (3, 2)
+    curve = N.T @ pos                                           # (401, 2)
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(curve, axis=0).T))])
+    total = arc[-1]
+    h = lengths(pos)
+    n = max(int(np.ceil(total / h)), 1)
+    if n == 1:
+        return np.zeros(0), np.zeros((0, 2))
+    xi = np.interp(np.linspace(0, total, n + 1)[1:-1], arc, xs)
+    r0, r1 = hs.X[0, edge[0]], hs.X[0, edge[2]]
+    Nx = np.array([2 * (xi - 0.5) * (xi - 1), 4 * xi * (1 - xi), 2 * xi * (xi - 0.5)])
+    return r0 + xi * (r1 - r0), Nx.T @ pos
+
+
+def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOptions):
+    """The arrays (points, tri, far_vertices, L) of the remeshed half-space
+    and the patch (old cell indices) and a log dict.  `bonded`: the bonded
+    nodes, the contact line last.  Raises ValueError when the pulled-back
+    mesh is not valid (a cell inverted in the reference)."""
+    import triangle
+
+    p, t = hs.mesh.p, hs.mesh.t
+    nv = p.shape[1]
+    cl = int(bonded[-1])
+    xc = hs.positions(x, np.array([cl]))[0]
+    patch = select_patch(hs, x, xc, opts.radius)
+    loop = _boundary_loop(_ccw(p, t[:, patch]), nv)
+    pos_v = hs.positions(x, np.arange(nv))
+
+    def size(at):
+        return opts.h + opts.grade * np.hypot(*(np.atleast_2d(at) - xc).T)
+
+    # The boundary in the current configuration, free-surface edges ahead of
+    # the contact line split by current arc length.
+    edge_of = {(int(e[0]), int(e[2])): e for e in hs.surface.edge_nodes}
+    edge_of.update({(int(e[2]), int(e[0])): e for e in hs.surface.edge_nodes})
+    bonded_set = set(int(b) for b in bonded)
+    r_cl = hs.X[0, cl]
+    verts_cur, verts_ref, old_index = [], [], []
+    for i, v in enumerate(loop):
+        w = loop[(i + 1) % loop.size]
+        verts_cur.append(pos_v[v])
+        verts_ref.append(p[:, v])
+        old_index.append(int(v))
+        e = edge_of.get((int(v), int(w)))
+        if e is not None and p[0, e[0]] >= r_cl and int(e[2]) not in bonded_set:
+            r_new, x_new = _surface_split(hs, x, e, lambda pos: float(size(pos.mean(axis=0))[0]))
+            if v == e[2]:  # the loop runs against the edge's direction
+                r_new, x_new = r_new[::-1], x_new[::-1]
+            for rr, xx in zip(r_new, x_new):
+                verts_cur.append(xx)
+                verts_ref.append(np.array([rr, 0.0]))
+                old_index.append(-1)
+    verts_cur = np.array(verts_cur)
+    verts_ref = np.array(verts_ref)
+    old_index = np.array(old_index)
+    nb = verts_cur.shape[0]
+    seg = np.column_stack([np.arange(nb), (np.arange(nb) + 1) % nb])
+    flags = f"pq{opts.min_angle:g}Y"
+    extra = np.zeros((0, 2))
+    for _ in range(4):
+        # A cell with its three vertices on one straight reference edge (a
+        # surface edge that was split: curved now, straight in the
+        # reference) would have zero area in the reference: put a vertex at
+        # its centroid and mesh again.
+        mesh = triangle.triangulate(dict(vertices=np.vstack([verts_cur, extra]), segments=seg),
+                                    flags)
+        T = mesh["triangles"]
+        ref_b = verts_ref[np.minimum(T, nb - 1)]
+        flat = np.all(T < nb, axis=1) & (np.abs(np.cross(ref_b[:, 1] - ref_b[:, 0],
+                                                         ref_b[:, 2] - ref_b[:, 0]))
+                                         <= 1e-12 * np.abs(ref_b).max())
+        if not flat.any():
+            break
+        extra = np.vstack([extra, mesh["vertices"][T[flat]].mean(axis=1)])
+    for _ in range(6):
+        V, T = mesh["vertices"], mesh["triangles"]
+        cen = V[T].mean(axis=1)
+        area = 0.5 * np.abs(np.cross(V[T[:, 1]] - V[T[:, 0]], V[T[:, 2]] - V[T[:, 0]]))
+        amax = 0.433 * size(cen) ** 2
+        if np.all(area <= 1.2 * amax):
+            break
+        mesh = triangle.triangulate(dict(vertices=V, segments=mesh["segments"], triangles=T,
+                                         triangle_max_area=np.minimum(area, amax)),
+                                    f"rpq{opts.min_angle:g}Ya")
+    V, T = mesh["vertices"], mesh["triangles"]
+    if V.shape[0] < nb or np.abs(V[:nb] - verts_cur).max() > 0:
+        raise ValueError("Triangle changed the patch boundary")
+    interior = V[nb:]
+    X_int, _, outside = invert(hs, x, patch, interior.T) if interior.size else \
+        (np.zeros((2, 0)), None, np.zeros(0))
+    ref_all = np.vstack([verts_ref, X_int.T])
+    # New global vertex numbering: old vertices outside the patch interior
+    # keep their order, then the new ones.
+    inner_old = np.setdiff1d(np.unique(t[:, patch]), loop)
+    keep = np.ones(nv, dtype=bool)
+    keep[inner_old] = False
+    renum = np.full(nv, -1)
+    renum[keep] = np.arange(keep.sum())
+    local_to_global = np.empty(ref_all.shape[0], dtype=np.int64)
+    is_old = np.concatenate([old_index >= 0, np.zeros(interior.shape[0], dtype=bool)])
+    local_to_global[:nb][old_index >= 0] = renum[old_index[old_index >= 0]]
+    n_added = int((~is_old).sum())
+    local_to_global[~is_old] = keep.sum() + np.arange(n_added)
+    added_ref = ref_all[~is_old]
+    points = np.hstack([p[:, keep], added_ref.T])
+    rest = np.setdiff1d(np.arange(t.shape[1]), patch)
+    tri_new = local_to_global[T.T]
+    tri = np.hstack([renum[t[:, rest]], tri_new])
+    # the pulled-back cells must be positively oriented in the reference
+    p0, p1, p2 = (points[:, tri_new[k]] for k in range(3))
+    area_ref = 0.5 * ((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]))
+    p0, p1, p2 = (p[:, t[k, patch]] for k in range(3))
+    area_old = 0.5 * np.abs((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]))
+    if area_ref.min() <= 1e-12 * area_old.sum():
+        raise ValueError(f"a pulled-back cell is inverted in the reference "
+                         f"(area {area_ref.min():.2e})")
+    if abs(area_ref.sum() / area_old.sum() - 1) > 1e-9:
+        raise ValueError("the pulled-back patch does not cover the old one")
+    far = renum[hs.far_vertices]
+    log = dict(patch_cells=int(patch.size), new_cells=int(T.shape[0]),
+               new_vertices=int(n_added), boundary_vertices=int(nb),
+               clamped=int(np.sum(outside > 1e-12)), max_outside=float(outside.max(initial=0.0)),
+               ref_aspect_min_area=float(area_ref.min()))
+    return (points, tri, far, hs.domain_radius), patch, log
+
+
+def tip_min_nodal_jacobian(hs: HalfSpace, x: np.ndarray, centre: np.ndarray,
+                           radius: float) -> float:
+    """min nodal J (in-plane det times hoop stretch) over the cells with a
+    vertex within `radius` (current) of `centre`."""
+    t = hs.mesh.t
+    nv = hs.mesh.p.shape[1]
+    pos = hs.positions(x, np.arange(nv))
+    cells = np.hypot(*(pos - centre).T)[t].min(axis=0) < radius
+    Jp = hs.bulk.nodal_jacobian(x)                              # (E, 6)
+    ed = hs.bulk._nodes_dofs
+    X_r = hs.bulk.node_coords[0, ed].T
+    hoop = np.where(X_r > 0, 1 + x[ed].T / np.where(X_r > 0, X_r, 1.0), 1.0)
+    return float(np.min((Jp * hoop)[cells]))
+
+
+def map_nodes(X_old: np.ndarray, X_new: np.ndarray, nodes_old: np.ndarray,
+              tol: float = 1e-9, among: np.ndarray | None = None) -> np.ndarray:
+    """Indices in X_new of the nodes `nodes_old` of X_old (same reference
+    position, to round-off).  With `among` (candidate new nodes), a node that
+    is gone maps to the nearest candidate instead (the surface profile: the
+    mid-side node of a split surface edge is gone)."""
+    if among is not None:
+        dist, idx = cKDTree(X_new[:, among].T).query(X_old[:, nodes_old].T)
+        return among[idx].astype(int)
+    dist, idx = cKDTree(X_new.T).query(X_old[:, nodes_old].T)
+    if np.any(dist > tol * np.maximum(1.0, np.hypot(*X_old[:, nodes_old]))):
+        raise ValueError("a node to be kept is gone from the remeshed mesh")
+    return idx.astype(int)
