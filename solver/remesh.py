@@ -60,6 +60,17 @@ class RemeshOptions:
                 the patch is below this (None: never for that reason).
     edge_max:   remesh before a roll when the next free surface edge is
                 longer than this (None: never for that reason).
+    fan:        0, or the number of cells forced into the fan of the next
+                surface vertex (the one rolled next: its fan is squeezed
+                from 180 deg to the gel's wedge angle by the roll): points on
+                a half circle around it (radius fan_radius times its shorter
+                surface edge), and as many per degree in the contact line's
+                own wedge.
+    split_bonded: split the bonded surface edges in the patch too (the
+                last rolled edges are long: a small cell on a long edge that
+                may not be split is a sliver).  The new nodes are bonded
+                where they are (on the old P2 edge, which is on the sphere
+                to the P2 chord error).
     """
 
     max_tries: int = 2
@@ -69,6 +80,9 @@ class RemeshOptions:
     min_angle: float = 28.0
     j_trigger: float | None = 0.3
     edge_max: float | None = 0.06
+    fan: int = 0
+    fan_radius: float = 0.5
+    split_bonded: bool = True
 
 
 # --- P2 / P1 on the reference triangle (skfem's node order: vertices, then
@@ -309,13 +323,54 @@ def _surface_split(hs: HalfSpace, x: np.ndarray, edge: np.ndarray, lengths) -> t
     return r0 + xi * (r1 - r0), Nx.T @ pos
 
 
+def _triangulate(verts_cur, extra, seg, size, opts):
+    """Triangle on the patch boundary (never split: -Y) and the extra points,
+    refined to the size function."""
+    import triangle
+    q = f"q{opts.min_angle:g}Y"
+    mesh = triangle.triangulate(dict(vertices=np.vstack([verts_cur, extra]), segments=seg),
+                                "p" + q)
+    for _ in range(6):
+        V, T = mesh["vertices"], mesh["triangles"]
+        cen = V[T].mean(axis=1)
+        e1, e2 = V[T[:, 1]] - V[T[:, 0]], V[T[:, 2]] - V[T[:, 0]]
+        area = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+        amax = 0.433 * size(cen) ** 2
+        if np.all(area <= 1.2 * amax):
+            break
+        mesh = triangle.triangulate(dict(vertices=V, segments=mesh["segments"], triangles=T,
+                                         triangle_max_area=np.minimum(area, amax)), "rpa" + q)
+    return mesh
+
+
+def _fan_points(verts_cur, verts_ref, old_index, cl, r_cl, opts) -> np.ndarray:
+    """Points (current) on half circles around the contact line and the next
+    surface vertex, inside the gel (on the left of the loop, which runs
+    along the top surface towards smaller r)."""
+    nb = verts_cur.shape[0]
+    i_cl = int(np.nonzero(old_index == cl)[0][0])
+    out = []
+    for i in (i_cl, (i_cl - 1) % nb):        # the contact line; the next vertex ahead
+        if i != i_cl and not (verts_ref[i, 1] == 0.0 and verts_ref[i, 0] > r_cl):
+            continue
+        v = verts_cur[i]
+        a_out = verts_cur[(i + 1) % nb] - v    # along the loop, onwards
+        a_in = verts_cur[(i - 1) % nb] - v     # back along the loop
+        rho = opts.fan_radius * min(np.hypot(*a_out), np.hypot(*a_in))
+        ang0 = np.arctan2(a_out[1], a_out[0])
+        span = (np.arctan2(a_in[1], a_in[0]) - ang0) % (2 * np.pi)  # the gel's side
+        k = max(int(round(opts.fan * span / np.pi)), 1)
+        for j in range(1, k):
+            a = ang0 + span * j / k
+            out.append(v + rho * np.array([np.cos(a), np.sin(a)]))
+    return np.array(out).reshape(-1, 2)
+
+
 def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOptions):
     """The arrays (points, tri, far_vertices, L) of the remeshed half-space
     and the patch (old cell indices) and a log dict.  `bonded`: the bonded
     nodes, the contact line last.  Raises ValueError when the pulled-back
     mesh is not valid (a cell inverted in the reference)."""
-    import triangle
-
     p, t = hs.mesh.p, hs.mesh.t
     nv = p.shape[1]
     cl = int(bonded[-1])
@@ -340,7 +395,8 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
         verts_ref.append(p[:, v])
         old_index.append(int(v))
         e = edge_of.get((int(v), int(w)))
-        if e is not None and p[0, e[0]] >= r_cl and int(e[2]) not in bonded_set:
+        if e is not None and (opts.split_bonded or (p[0, e[0]] >= r_cl
+                                                     and int(e[2]) not in bonded_set)):
             r_new, x_new = _surface_split(hs, x, e, lambda pos: float(size(pos.mean(axis=0))[0]))
             if v == e[2]:  # the loop runs against the edge's direction
                 r_new, x_new = r_new[::-1], x_new[::-1]
@@ -353,39 +409,28 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
     old_index = np.array(old_index)
     nb = verts_cur.shape[0]
     seg = np.column_stack([np.arange(nb), (np.arange(nb) + 1) % nb])
-    flags = f"pq{opts.min_angle:g}Y"
-    extra = np.zeros((0, 2))
-    for _ in range(4):
-        # A cell with its three vertices on one straight reference edge (a
-        # surface edge that was split: curved now, straight in the
-        # reference) would have zero area in the reference: put a vertex at
-        # its centroid and mesh again.
-        mesh = triangle.triangulate(dict(vertices=np.vstack([verts_cur, extra]), segments=seg),
-                                    flags)
-        T = mesh["triangles"]
-        ref_b = verts_ref[np.minimum(T, nb - 1)]
-        flat = np.all(T < nb, axis=1) & (np.abs(np.cross(ref_b[:, 1] - ref_b[:, 0],
-                                                         ref_b[:, 2] - ref_b[:, 0]))
-                                         <= 1e-12 * np.abs(ref_b).max())
-        if not flat.any():
-            break
-        extra = np.vstack([extra, mesh["vertices"][T[flat]].mean(axis=1)])
-    for _ in range(6):
+    extra = _fan_points(verts_cur, verts_ref, old_index, cl, r_cl, opts) if opts.fan \
+        else np.zeros((0, 2))
+    for attempt in range(6):
+        mesh = _triangulate(verts_cur, extra, seg, size, opts)
         V, T = mesh["vertices"], mesh["triangles"]
-        cen = V[T].mean(axis=1)
-        area = 0.5 * np.abs(np.cross(V[T[:, 1]] - V[T[:, 0]], V[T[:, 2]] - V[T[:, 0]]))
-        amax = 0.433 * size(cen) ** 2
-        if np.all(area <= 1.2 * amax):
+        if V.shape[0] < nb or np.abs(V[:nb] - verts_cur).max() > 0:
+            raise ValueError("Triangle changed the patch boundary")
+        interior = V[nb:]
+        X_int, _, outside = invert(hs, x, patch, interior.T) if interior.size else \
+            (np.zeros((2, 0)), None, np.zeros(0))
+        R = np.vstack([verts_ref, X_int.T])[T]                     # (M, 3, 2)
+        e1, e2 = R[:, 1] - R[:, 0], R[:, 2] - R[:, 0]
+        a = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        # A cell inverted or flat in the reference: three vertices on one
+        # straight reference edge (a split surface edge: curved now,
+        # straight in the reference), or a current triangle over a strongly
+        # curved part of the old map.  A vertex at its current centroid,
+        # and mesh again.
+        bad = a <= 1e-9 * np.abs(a).max()
+        if not bad.any():
             break
-        mesh = triangle.triangulate(dict(vertices=V, segments=mesh["segments"], triangles=T,
-                                         triangle_max_area=np.minimum(area, amax)),
-                                    f"rpq{opts.min_angle:g}Ya")
-    V, T = mesh["vertices"], mesh["triangles"]
-    if V.shape[0] < nb or np.abs(V[:nb] - verts_cur).max() > 0:
-        raise ValueError("Triangle changed the patch boundary")
-    interior = V[nb:]
-    X_int, _, outside = invert(hs, x, patch, interior.T) if interior.size else \
-        (np.zeros((2, 0)), None, np.zeros(0))
+        extra = np.vstack([extra, V[T[bad]].mean(axis=1)])
     ref_all = np.vstack([verts_ref, X_int.T])
     # New global vertex numbering: old vertices outside the patch interior
     # keep their order, then the new ones.
@@ -438,15 +483,18 @@ def tip_min_nodal_jacobian(hs: HalfSpace, x: np.ndarray, centre: np.ndarray,
 
 
 def map_nodes(X_old: np.ndarray, X_new: np.ndarray, nodes_old: np.ndarray,
-              tol: float = 1e-9, among: np.ndarray | None = None) -> np.ndarray:
+              tol: float = 1e-9, among: np.ndarray | None = None,
+              allow_gone: bool = False) -> np.ndarray:
     """Indices in X_new of the nodes `nodes_old` of X_old (same reference
     position, to round-off).  With `among` (candidate new nodes), a node that
     is gone maps to the nearest candidate instead (the surface profile: the
-    mid-side node of a split surface edge is gone)."""
+    mid-side node of a split surface edge is gone).  With allow_gone, a node
+    that is gone maps to -1."""
     if among is not None:
         dist, idx = cKDTree(X_new[:, among].T).query(X_old[:, nodes_old].T)
         return among[idx].astype(int)
     dist, idx = cKDTree(X_new.T).query(X_old[:, nodes_old].T)
-    if np.any(dist > tol * np.maximum(1.0, np.hypot(*X_old[:, nodes_old]))):
+    gone = dist > tol * np.maximum(1.0, np.hypot(*X_old[:, nodes_old]))
+    if gone.any() and not allow_gone:
         raise ValueError("a node to be kept is gone from the remeshed mesh")
-    return idx.astype(int)
+    return np.where(gone, -1, idx).astype(int)

@@ -228,7 +228,20 @@ def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_
         new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
         x = pull_back(hs, state.x, new, patch)
         bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
-        bonds.bond(map_nodes(hs.X, new.X, saved[0]), saved[1])
+        kept = map_nodes(hs.X, new.X, saved[0], allow_gone=True)
+        if kept[-1] < 0:
+            raise ValueError("the contact line node is gone")
+        off_kept = saved[1][kept >= 0]
+        kept = kept[kept >= 0]  # the mid-side nodes of split bonded edges are gone
+        # New surface nodes on split bonded edges: bonded where they are
+        # (their offsets from the transferred state); the contact line stays last.
+        r_cl = new.X[0, kept[-1]]
+        sn = new.surface_nodes
+        added = np.setdiff1d(sn[new.X[0, sn] < r_cl], kept)
+        off = new.positions(x, added) - sphere_centre(state.delta)
+        bonds.bond(np.concatenate([kept[:-1], added, kept[-1:]]),
+                   np.vstack([off_kept[:-1], off, off_kept[-1:]]))
+        entry_bonded = int(added.size)
         profile_nodes = map_nodes(hs.X, new.X, profile_nodes, among=new.surface_nodes)
     except ValueError as err:
         raise ConvergenceError(f"remesh: {err}") from err
@@ -237,7 +250,7 @@ def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_
     kw = dict(solve_kw, linear=linear)
     xc = sphere_centre(state.delta) + saved[1][-1]
     e_old = hs.energy(state.x)
-    entry.update(step=step, reason=reason, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
+    entry.update(step=step, reason=reason, bonded_added=entry_bonded, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
                  energy_old=e_old, energy_transfer=new.energy(x),
                  min_J_nodes_old=float(tip_min_nodal_jacobian(hs, state.x, xc, ro.radius)),
                  min_J_nodes_transfer=float(tip_min_nodal_jacobian(new, x, xc, ro.radius)),
