@@ -71,6 +71,11 @@ class RemeshOptions:
                 may not be split is a sliver).  The new nodes are bonded
                 where they are (on the old P2 edge, which is on the sphere
                 to the P2 chord error).
+    space:      'current' (the above), or 'reference': a polar mesh about
+                the contact line in the reference (rings from h_ref, ratio
+                ring_ratio, n_angles angles clustered at the free surface
+                and at the bond), for a map that varies fast in the
+                reference angle there.
     """
 
     max_tries: int = 2
@@ -83,6 +88,10 @@ class RemeshOptions:
     fan: int = 0
     fan_radius: float = 0.5
     split_bonded: bool = True
+    space: str = "current"
+    h_ref: float = 0.004
+    ring_ratio: float = 1.5
+    n_angles: int = 12
 
 
 # --- P2 / P1 on the reference triangle (skfem's node order: vertices, then
@@ -303,21 +312,33 @@ def _boundary_loop(t_patch: np.ndarray, nv: int) -> np.ndarray:
     return np.array(loop)
 
 
-def _surface_split(hs: HalfSpace, x: np.ndarray, edge: np.ndarray, lengths) -> tuple:
-    """Split points of the surface edge (left, mid, right P2 nodes) so that
-    the pieces have about the current lengths `lengths(distance)`.  Returns
-    the reference r and the current positions of the interior split points."""
-    xs = np.linspace(0.0, 1.0, 401)
+def _surface_split(hs: HalfSpace, x: np.ndarray, edge: np.ndarray, size, xc) -> tuple:
+    """Split points of the surface edge (left, mid, right P2 nodes) by current
+    arc length, with pieces of about `size(position)`, graded from the end
+    nearer the contact line xc.  Returns the reference r and the current
+    positions of the interior split points (in the edge's own order)."""
+    xs = np.linspace(0.0, 1.0, 801)
     N = np.array([2 * (xs - 0.5) * (xs - 1), 4 * xs * (1 - xs), 2 * xs * (xs - 0.5)])
     pos = hs.positions(x, edge)                                 # (3, 2)
-    curve = N.T @ pos                                           # (401, 2)
+    curve = N.T @ pos                                           # (801, 2)
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(curve, axis=0).T))])
     total = arc[-1]
-    h = lengths(pos)
-    n = max(int(np.ceil(total / h)), 1)
-    if n == 1:
+    flip = np.hypot(*(pos[2] - xc)) < np.hypot(*(pos[0] - xc))
+    if flip:                                                     # march from the near end
+        curve, arc = curve[::-1], total - arc[::-1]
+    cuts = [0.0]
+    while True:
+        here = curve[np.searchsorted(arc, cuts[-1]).clip(0, arc.size - 1)]
+        step = float(size(here[None])[0])
+        if cuts[-1] + 1.5 * step > total:
+            break
+        cuts.append(cuts[-1] + step)
+    cuts = np.array(cuts[1:])       # the last piece is 0.5 to 1.5 times its size
+    if cuts.size == 0:
         return np.zeros(0), np.zeros((0, 2))
-    xi = np.interp(np.linspace(0, total, n + 1)[1:-1], arc, xs)
+    xi = np.interp(cuts, arc, xs if not flip else xs[::-1])
+    if flip:
+        xi = xi[::-1]
     r0, r1 = hs.X[0, edge[0]], hs.X[0, edge[2]]
     Nx = np.array([2 * (xi - 0.5) * (xi - 1), 4 * xi * (1 - xi), 2 * xi * (xi - 0.5)])
     return r0 + xi * (r1 - r0), Nx.T @ pos
@@ -377,6 +398,8 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
     xc = hs.positions(x, np.array([cl]))[0]
     patch = select_patch(hs, x, xc, opts.radius)
     loop = _boundary_loop(_ccw(p, t[:, patch]), nv)
+    if opts.space == "reference":
+        return _polar_tip(hs, patch, loop, cl, opts)
     pos_v = hs.positions(x, np.arange(nv))
 
     def size(at):
@@ -397,7 +420,7 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
         e = edge_of.get((int(v), int(w)))
         if e is not None and (opts.split_bonded or (p[0, e[0]] >= r_cl
                                                      and int(e[2]) not in bonded_set)):
-            r_new, x_new = _surface_split(hs, x, e, lambda pos: float(size(pos.mean(axis=0))[0]))
+            r_new, x_new = _surface_split(hs, x, e, size, xc)
             if v == e[2]:  # the loop runs against the edge's direction
                 r_new, x_new = r_new[::-1], x_new[::-1]
             for rr, xx in zip(r_new, x_new):
@@ -432,6 +455,19 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
             break
         extra = np.vstack([extra, V[T[bad]].mean(axis=1)])
     ref_all = np.vstack([verts_ref, X_int.T])
+    arrays, log = _assemble(hs, patch, loop, old_index, ref_all, T)
+    log.update(clamped=int(np.sum(outside > 1e-12)), max_outside=float(outside.max(initial=0.0)))
+    return arrays, patch, log
+
+
+def _assemble(hs, patch, loop, old_index, ref_all, T):
+    """The new global mesh: the old one without the patch, plus the new
+    cells T (indices into ref_all: the boundary loop's vertices first, with
+    old_index >= 0 for old vertices), checked in the reference."""
+    p, t = hs.mesh.p, hs.mesh.t
+    nv = p.shape[1]
+    nb = old_index.size
+    interior = ref_all[nb:]
     # New global vertex numbering: old vertices outside the patch interior
     # keep their order, then the new ones.
     inner_old = np.setdiff1d(np.unique(t[:, patch]), loop)
@@ -462,9 +498,69 @@ def remesh_tip(hs: HalfSpace, x: np.ndarray, bonded: np.ndarray, opts: RemeshOpt
     far = renum[hs.far_vertices]
     log = dict(patch_cells=int(patch.size), new_cells=int(T.shape[0]),
                new_vertices=int(n_added), boundary_vertices=int(nb),
-               clamped=int(np.sum(outside > 1e-12)), max_outside=float(outside.max(initial=0.0)),
                ref_aspect_min_area=float(area_ref.min()))
-    return (points, tri, far, hs.domain_radius), patch, log
+    return (points, tri, far, hs.domain_radius), log
+
+
+def _inside_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd test of the points (M, 2) against the closed polygon (N, 2)."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    px, py = pts[:, 0:1], pts[:, 1:2]
+    cross = (a[None, :, 1] > py) != (b[None, :, 1] > py)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = a[None, :, 0] + (py - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) \
+            / (b[None, :, 1] - a[None, :, 1])
+    return np.sum(cross & (px < xs), axis=1) % 2 == 1
+
+
+def _polar_tip(hs, patch, loop, cl, opts):
+    """The patch remeshed in the reference: a polar mesh about the contact
+    line (space='reference')."""
+    import triangle
+    p = hs.mesh.p
+    Xc = p[:, cl]
+    nb0 = loop.size
+    on_top = p[1, loop] == 0.0
+    inner = loop[~on_top]
+    rho_max = 0.8 * np.min(np.hypot(*(p[:, inner].T - Xc).T)) if inner.size else 0.1
+    rings = opts.h_ref * opts.ring_ratio ** np.arange(60)
+    rings = rings[rings < rho_max]
+    verts_ref, old_index = [], []
+    for i, v in enumerate(loop):
+        w = loop[(i + 1) % nb0]
+        verts_ref.append(p[:, v])
+        old_index.append(int(v))
+        if p[1, v] == 0.0 and p[1, w] == 0.0:       # a top edge: split at the rings
+            a, b = p[0, v], p[0, w]
+            lo, hi = min(a, b), max(a, b)
+            cand = np.concatenate([Xc[0] + rings, Xc[0] - rings])
+            gap = 0.3 * (opts.ring_ratio - 1) * np.abs(cand - Xc[0])
+            cand = cand[(cand > lo + gap) & (cand < hi - gap)]
+            cand = np.sort(cand)[::-1] if b < a else np.sort(cand)
+            for rr in cand:
+                verts_ref.append(np.array([rr, 0.0]))
+                old_index.append(-1)
+    verts_ref = np.array(verts_ref)
+    old_index = np.array(old_index)
+    nb = verts_ref.shape[0]
+    seg = np.column_stack([np.arange(nb), (np.arange(nb) + 1) % nb])
+    K = opts.n_angles
+    psi = 0.5 * np.pi * (1 - np.cos(np.pi * np.arange(1, K) / K))   # clustered at 0 and pi
+    pts = (Xc[:, None, None] + rings[None, :, None]
+           * np.array([np.cos(psi), -np.sin(psi)])[:, None, :]).reshape(2, -1).T
+    # keep the points well inside the loop
+    inside = _inside_polygon(pts, verts_ref)
+    d_b = np.min(np.hypot(*(pts[:, None, :] - verts_ref[None]).transpose(2, 0, 1)), axis=1)
+    rho = np.hypot(*(pts - Xc).T)
+    pts = pts[inside & (d_b > 0.15 * rho)]
+    mesh = triangle.triangulate(dict(vertices=np.vstack([verts_ref, pts]), segments=seg),
+                                f"pq{opts.min_angle:g}Y")
+    V, T = mesh["vertices"], mesh["triangles"]
+    if V.shape[0] < nb or np.abs(V[:nb] - verts_ref).max() > 0:
+        raise ValueError("Triangle changed the patch boundary")
+    arrays, log = _assemble(hs, patch, loop, old_index, V, T)
+    log.update(rings=int(rings.size))
+    return arrays, patch, log
 
 
 def tip_min_nodal_jacobian(hs: HalfSpace, x: np.ndarray, centre: np.ndarray,
