@@ -384,7 +384,7 @@ def run_rolling_march(s: float, phi_max_deg: float = 150.0,
                 continue
             failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
             if tries:
-                failure += f" (after {tries} refinements at this step)"
+                failure += f" (after {tries} refinements or remeshes at this step)"
             break
         state = new_state
         tries = 0
