@@ -6,7 +6,7 @@ from 52 deg on, the finer the tip the lower min J), while the energy of the
 state changes by < 1e-5.  Here the nodal guard (J > 0 at every P2 node) is
 applied to every cell except those with a vertex at the contact line or at
 the nodes being rolled (monkeypatched for this script only); the quadrature-
-point guard (J >= 0.05) is kept everywhere.  Prints the reach and the
+point guard (J >= 0.05) is kept everywhere unless --exclude-quad.  Prints the reach and the
 oracles of each march as JSON.
 
     python tip_exclusion_whatif.py --s 100 10 1 --out results/tip-exclusion-q1.06.json
@@ -26,9 +26,22 @@ from contactst.solver import rolling
 from contactst.solver.bulk import Bulk
 from remesh_reach import run
 
-EXCLUDE: list[np.ndarray] = []
+EXCLUDE: list[np.ndarray] = []   # reference positions (2,) of the excluded vertices
+QUAD = [False]                     # exclude the tip cells from the quadrature guard too
 _real_min_nodal = Bulk.min_nodal_jacobian
+_real_min_quad = Bulk.min_jacobian
 _real_roll = rolling._roll
+
+
+def _tip_cells(self):
+    """Cells with a vertex at one of the EXCLUDE reference positions (they
+    survive a remesh: bonded and surface nodes keep their reference positions)."""
+    ed = self._nodes_dofs if hasattr(self, "_nodes_dofs") else self.ub.element_dofs
+    V = self.node_coords[:, ed[:3]]                               # (2, 3, E)
+    tip = np.zeros(ed.shape[1], dtype=bool)
+    for X in EXCLUDE:
+        tip |= np.any(np.hypot(V[0] - X[0], V[1] - X[1]) < 1e-12 * max(1.0, abs(X[0])), axis=0)
+    return tip
 
 
 def _min_nodal_excluding(self, x):
@@ -38,17 +51,25 @@ def _min_nodal_excluding(self, x):
     u_r = x[ed].T
     J = np.where(X_r > 0, Jp * (1 + u_r / np.where(X_r > 0, X_r, 1.0)), np.inf)
     if EXCLUDE:
-        tip = np.isin(ed[:3], np.concatenate(EXCLUDE)).any(axis=0)
-        J = J[~tip]
+        J = J[~_tip_cells(self)]
     return float(np.min(J))
 
 
+def _min_quad_excluding(self, x):
+    if not (QUAD[0] and EXCLUDE):
+        return _real_min_quad(self, x)
+    from contactst.solver import neohooke
+    H, _ = self.fields(x)
+    J = 1.0 + neohooke.volume_change(H)                           # (E, Q)
+    return float(J[~_tip_cells(self)].min())
+
+
 def _roll(hs, bonds, nodes, state, *args, **kw):
-    EXCLUDE[:] = [np.array([bonds.nodes[-1]]), np.asarray(nodes)]
+    EXCLUDE[:] = [hs.X[:, bonds.nodes[-1]].copy()] + [hs.X[:, n].copy() for n in nodes]
     try:
         return _real_roll(hs, bonds, nodes, state, *args, **kw)
     finally:
-        EXCLUDE[:] = [np.asarray(nodes[-1:])]
+        EXCLUDE[:] = [hs.X[:, nodes[-1]].copy()]
 
 
 def main():
@@ -56,14 +77,18 @@ def main():
     ap.add_argument("--s", type=float, nargs="+", default=[100.0])
     ap.add_argument("--q", type=float, default=1.06)
     ap.add_argument("--remesh", default="none", help="RemeshOptions as JSON, or 'none'")
+    ap.add_argument("--exclude-quad", action="store_true",
+                    help="exclude the tip cells from the quadrature-point guard too")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
+    QUAD[0] = args.exclude_quad
     Bulk.min_nodal_jacobian = _min_nodal_excluding
+    Bulk.min_jacobian = _min_quad_excluding
     rolling._roll = _roll
     rows = []
     for s in args.s:
         EXCLUDE.clear()
-        row = dict(variant="tip-excluded nodal guard") | run(
+        row = dict(variant="tip-excluded nodal guard" + (" and quadrature guard" if QUAD[0] else "")) | run(
             s, args.q, None if args.remesh == "none" else json.loads(args.remesh), 150.0)
         rows.append(row)
         print(json.dumps({k: v for k, v in row.items() if k not in ("states", "remesh_log")}),
