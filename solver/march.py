@@ -139,6 +139,8 @@ class SolverOptions:
     def as_dict(self) -> dict:
         d = asdict(self)
         d["mesh"] = self.mesh.as_dict()
+        if self.remesh is None:  # absent from files written before it existed
+            del d["remesh"]
         return d
 
 
