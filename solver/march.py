@@ -51,6 +51,11 @@ class SolverOptions:
                   the sphere unloads from delta = 2.9 R to 0.65 R: work and
                   energy then agree to 5.4e-4 with 3 samples, 5.5e-3 with 1
                   (0: Hermite's rule on end values and slopes, 1% off).
+    xtol:         Newton stops when its step is below xtol (in units of R).
+                  Near equilibrium the energy is stationary, so Gamma and G
+                  carry its square: 1e-8 (the default) and 1e-10 give the
+                  s = 1 march to 9e-11 in a/R, d/R, G and Gamma, in 1,351
+                  Newton iterations against 1,553 (8% faster).
     profile_radius: surface profiles are kept for r <= profile_radius R.
     linear_solver: 'auto' (MKL PARDISO when the optional extra 'fast' is
                   installed, else SuperLU), 'pardiso' or 'superlu'.  The
@@ -121,7 +126,7 @@ class SolverOptions:
     mesh: MeshOptions = MeshOptions()
     a_seed: float = 0.01
     unload_samples: int = 3
-    xtol: float = 1e-10
+    xtol: float = 1e-8
     max_newton: int = 25
     profile_radius: float = 4.0
     linear_solver: str = "auto"
