@@ -37,7 +37,7 @@ bench-profile:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
 	$(PYTHON) benchmarks/plot_march_profile.py "SuperLU (before)=benchmarks/march-superlu-result.json" \
 	  "MKL PARDISO, energy check at every size=benchmarks/march-check-every-size-result.json" \
-	  "PARDISO, energy check at every 4th size (now)=benchmarks/march-result.json" \
+	  "PARDISO, energy check at every 4th size, xtol 1e-8 (now)=benchmarks/march-result.json" \
 	  --out docs/figures/march-profile.png
 
 bench-sweep:
