@@ -46,12 +46,15 @@ class Surface:
         """Why the table has no answer at W/(mu R) = X, s (a limit code)."""
         g = self.interp.grid
         j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
-        lo, hi = (float(np.exp(v)) for v in self.interp.limits(s))
+        lo = float(np.exp(self.interp.limits(s)[0]))
         here = f"W/(mu R) = {X:.3g} at s = sigma/(mu R) = {s:.3g}"
         if code == BEYOND_LARGEST:
+            reach = float(self.interp.evaluate(X, s)[3])  # also where phi passes phi_limit
             return (f"past the largest computed contact: {here}, where the table reaches "
-                    f"W/(mu R) = {hi:.3g} (its march at s = {g.march_s[j]:g} reaches "
-                    f"a/R = {g.march_a_hi[j]:.3g}, contact line at {g.march_phi_hi[j]:.0f} deg)")
+                    f"W/(mu R) = {reach:.3g}, contact line at "
+                    f"{float(self.interp.phi_limit(s)):.0f} deg (its nearest march, "
+                    f"s = {g.march_s[j]:g}, reaches a/R = {g.march_a_hi[j]:.3g}, "
+                    f"{g.march_phi_hi[j]:.0f} deg)")
         if code == BELOW_SMALLEST:
             return (f"below the smallest computed contact: {here}, where the table starts at "
                     f"W/(mu R) = {lo:.3g} (a/R about {g.march_a_lo[j]:.3g})")

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Interpolant,
-                          phi_flat, regime, surface_share, v_limits)
+                          extrapolated, regime, surface_share, v_limits)
 
 FIELDS = ("W", "sigma", "mu", "R")
 FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
@@ -75,10 +75,10 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     d = np.where(failed, np.nan, d)
     a = np.where(failed, np.nan, a)
     safe_d = np.where(failed, 1.0, d)
-    # Outside the table (extrapolated) phi is phi_flat(d) uncorrected, as d
-    # and a are eqs 12-13 uncorrected there: exact in the liquid limit.
+    # Outside the table (extrapolated) a and phi come from eq (12)'s d by
+    # the same geometry (interpolant.extrapolated), so they agree.
     phi = np.where(code == INSIDE, interp.contact_angle(X, s, safe_d),
-                   np.degrees(phi_flat(safe_d)))
+                   extrapolated(safe_d, s)[1])
     phi = np.where(failed, np.nan, phi)
     share = surface_share(X, s, d)
     reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)
@@ -100,9 +100,10 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
                 "(--extrapolate: eqs 12-13)")
     j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
     if code == BEYOND_LARGEST:
-        what = (f"contact beyond the largest computed at this s (about a/R = "
-                f"{g.march_a_hi[j]:.3g}, contact line at {g.march_phi_hi[j]:.0f} deg, at the "
-                f"nearest table s = {g.march_s[j]:g})")
+        what = (f"contact beyond the largest computed at this s (the table holds contact "
+                f"lines up to {float(interp.phi_limit(s)):.0f} deg here; its nearest march, "
+                f"s = {g.march_s[j]:g}, reaches a/R = {g.march_a_hi[j]:.3g}, contact line at "
+                f"{g.march_phi_hi[j]:.0f} deg)")
     else:
         what = (f"contact smaller than the smallest computed (about a/R = "
                 f"{g.march_a_lo[j]:.3g} at the nearest table s = {g.march_s[j]:g})")

@@ -113,6 +113,21 @@ def phi_flat(d_over_R):
     return np.arccos(np.clip(1.0 - np.asarray(d_over_R, float), -1.0, 1.0))
 
 
+def extrapolated(d_over_R, s):
+    """(a/R, phi in deg) outside the table, from eq (12)'s depth: eq (13)'s a
+    (exact in both limits) and the angle of a contact line at that radius on
+    the sphere's lower half; where eq (13) would put the contact line at or
+    past the equator (a >= R, or d > R) the liquid's geometry instead, phi =
+    phi_flat(d), a = R sin phi, so that a never exceeds R and a and phi
+    always agree."""
+    d = np.asarray(d_over_R, float)
+    with np.errstate(invalid="ignore"):  # eq (13) has no root past engulfment: NaN
+        a13 = style_contact_radius(d, s)
+        past = (d > 1.0) | ~(a13 < 1.0)
+        phi = np.where(past, phi_flat(d), np.arcsin(np.clip(a13, 0.0, 1.0)))
+    return np.where(past, np.sin(phi), a13), np.degrees(phi)
+
+
 def build_grid(marches) -> Grid:
     """Thin-plate spline of the corrections, evaluated on the cache grid."""
     from scipy.interpolate import RBFInterpolator
@@ -169,7 +184,8 @@ class Interpolant:
                                       np.asarray(d_over_R, float))
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)))
+            return np.degrees(np.minimum(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)),
+                                         np.pi))
 
     @property
     def s_max(self) -> float:
@@ -185,14 +201,38 @@ class Interpolant:
         vq, vm = v_limits(s), v_limits(g.march_s)
         return np.interp(vq, vm, g.march_u_lo), np.interp(vq, vm, g.march_u_hi)
 
+    def phi_limit(self, s):
+        """The largest contact-line angle (deg) the table holds at each s: a
+        march's own reach at its s; between two marches the smaller of their
+        two reaches.  Why not an interpolation: where the reach jumps (82 deg
+        at s = 2 by loading, 118 deg at s = 5 by rolling) nothing between
+        the two marches past the smaller reach was computed, and the spline
+        there only extrapolates the one march that went further."""
+        g = self.grid
+        s = np.asarray(s, float)
+        j = np.clip(np.searchsorted(g.march_s, s, side="right") - 1, 0, g.march_s.size - 1)
+        k = np.minimum(j + 1, g.march_s.size - 1)
+        own = np.isclose(s, g.march_s[j], rtol=1e-12, atol=0.0)
+        return np.where(own, g.march_phi_hi[j], np.minimum(g.march_phi_hi[j], g.march_phi_hi[k]))
+
+    def _phi_deg(self, u, s):
+        """The interpolated contact-line angle (deg) at u = ln W/(mu R), s."""
+        X = np.exp(u)
+        v = v_of(s, X)
+        d = style_depth(X, s) * np.exp(self._bilinear(self.grid.c_d, u, v))
+        return np.degrees(np.minimum(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)),
+                                     np.pi))
+
     def evaluate(self, W_over_muR, s, extrapolate: bool = False):
         """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0.
 
         code: INSIDE, or the limit crossed (BELOW_SMALLEST, BEYOND_LARGEST
         contact; S_TOO_LARGE, S_TOO_SMALL: a table without s = 0).  nearest:
         the nearest valid W/(mu R) (or s for the s limits).  Outside the table, d and a are NaN unless
-        `extrapolate`, which gives eqs (12)-(13) there (exact in both limits).
-        Inside, a/R = sin phi of the interpolated contact-line angle."""
+        `extrapolate`, which gives eq (12)'s d there and `extrapolated` a
+        (exact in the JKR and the liquid limits).  Inside, a/R = sin phi of the
+        interpolated contact-line angle.  Past the contact-line angle the
+        bracketing marches reached (phi_limit) is BEYOND_LARGEST too."""
         X, s = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float))
         u = np.log(X)
         lo, hi = self.limits(s)
@@ -205,14 +245,30 @@ class Interpolant:
         nearest = np.select([code == BELOW_SMALLEST, code == BEYOND_LARGEST, code == S_TOO_LARGE,
                              code == S_TOO_SMALL], [np.exp(lo), np.exp(hi), self.s_max, self.s_min],
                             np.nan)
+        # Past the contact-line angle the bracketing marches reached (1e-3:
+        # the grid's own error in phi at the table's rows is 3.6e-4)
+        cand = np.flatnonzero(code.ravel() == INSIDE)
+        if cand.size:
+            uc, sc = u.ravel()[cand], s.ravel()[cand]
+            lim = self.phi_limit(sc)
+            over = self._phi_deg(uc, sc) > lim * (1 + 1e-3)
+            if over.any():
+                idx, uc, sc, lim = cand[over], uc[over], sc[over], lim[over]
+                # the W where phi reaches the limit: bisection in u (phi grows with W)
+                a_, b_ = lo.ravel()[idx].copy(), uc.copy()
+                for _ in range(50):
+                    mid = 0.5 * (a_ + b_)
+                    up = self._phi_deg(mid, sc) > lim
+                    b_, a_ = np.where(up, mid, b_), np.where(up, a_, mid)
+                code.flat[idx] = BEYOND_LARGEST
+                nearest.flat[idx] = np.exp(a_)
         d12 = style_depth(X, s)
         inside = code == INSIDE
         v = v_of(s, X)
         c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
-        c_phi = self._bilinear(self.grid.c_phi, u, v)
+        c_phi = np.where(inside, self._bilinear(self.grid.c_phi, u, v), 0.0)
         d = d12 * np.exp(c_d)
-        with np.errstate(invalid="ignore"):  # eq (13) has no root past engulfment: NaN
-            a = np.where(inside, contact_radius(phi_flat(d), c_phi), style_contact_radius(d, s))
+        a = np.where(inside, contact_radius(phi_flat(d), c_phi), extrapolated(d, s)[0])
         if not extrapolate:
             d = np.where(inside, d, np.nan)
             a = np.where(inside, a, np.nan)

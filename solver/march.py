@@ -34,7 +34,7 @@ from .release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
 MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
 GROWTH = ("loading", "rolling", "auto")
-AUTO_ROLLING_FROM_S = 5.0  # growth 'auto': rolling from this s up, loading below
+AUTO_ROLLING_FROM_S = 2.0  # growth 'auto': rolling from this s up, loading below
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ class SolverOptions:
                   (solver/rolling.py): at zero load, each next node rolled
                   onto the sphere about the contact line; it reaches past the
                   equator and agrees with 'loading' to the mesh error below it.
-                  'auto': rolling for s >= 5, loading below.  Reach on the
+                  'auto': rolling for s >= 2, loading below.  Reach on the
                   default mesh (r_fine 3.5), loading / rolling: s = 1 89.7 /
                   83.3 deg, s = 2 82.5 / 98.1, s = 5 86.1 / 118.0, s = 10
                   88.1 / 130.8, s = 100 85.4 / 128.3; rolling takes 28-39 s

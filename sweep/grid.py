@@ -164,8 +164,10 @@ class Job:
 
 # --- presets ---------------------------------------------------------------
 
-PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
-PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 3.0, 15.0, 70.0)  # one between each pair, roughly
+PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+# one between each pair, roughly; s = 1.5 sits across the seam of growth
+# 'auto' (loading at s = 1, rolling at s = 2)
+PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle (issue 6)
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 
@@ -180,8 +182,8 @@ def preset(name: str) -> SweepSpec:
     published:  the grid of the shipped table, at the converged default
                 ring ratio (q = 1.06: about 80 contact sizes per march to
                 the equator), to a contact-line angle of 150 deg with growth
-                'auto' (the paper's loading below s = 5, which stops at the
-                equator; rolling from s = 5 up, which passes it) and the
+                'auto' (the paper's loading below s = 2, which stops at the
+                equator; rolling from s = 2 up, which passes it) and the
                 fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
                 the contact line's reference radius reaches about 2 R).
     """
