@@ -21,6 +21,8 @@ import pstats
 import resource
 import time
 
+import numpy as np
+
 from contactst.solver import MeshOptions, SolverOptions, linalg, run_march
 from contactst.solver.bulk import Bulk
 from contactst.solver.equilibrium import _MarchPattern
@@ -92,7 +94,8 @@ def main() -> None:
     report["results"] = {
         "a_over_R": result.a_over_R.tolist(), "d_over_R": result.d_over_R.tolist(),
         "G": result.G.tolist(), "gamma_energy": result.gamma_energy.tolist(),
-        "gamma_work": result.gamma_work.tolist(),
+        # null where the energy check skipped the size (NaN is not JSON)
+        "gamma_work": [float(g) if np.isfinite(g) else None for g in result.gamma_work],
     }
     buf = io.StringIO()
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)

@@ -26,8 +26,9 @@ poorly constrained.
 
 Reach.  The table answers only inside its computed contacts, and which
 beads it answers depends on (W, sigma).  A first estimate comes from all
-beads on the surface continued past the reach (the corrections to eqs
-12-13 held at the grid's edge: smooth, but not FE); the beads are ranked by
+beads on the surface continued past the reach (the corrections to eq (12)
+and to the contact-line angle held at the grid's edge: smooth, but not
+FE); the beads are ranked by
 how far past the reach they are there, and nested sets, from all beads
 down, are fitted on the FE surface until one is self-consistent (every bead
 inside the reach at that set's own optimum); beads that optimum puts inside

@@ -14,7 +14,7 @@ DIFF_STEP = 1e-4             # relative finite-difference step in (ln W, ln sigm
 
 def jacobian(fun, x, lb, ub, h=1e-3):
     """Central differences in (ln W, ln sigma), step 1e-3: small against the
-    bilinear grid's cells (0.03 in ln W/(mu R)), so the slope is a cell's
+    bilinear grid's cells (0.042 in ln W/(mu R)), so the slope is a cell's
     (or the mean of two at a kink), large against rounding; one-sided at a
     bound."""
     r0 = fun(x)
@@ -49,7 +49,7 @@ def profile_set(i, best, fun, ssr, threshold, lb, ub, se):
             return fun(x)
         x0 = float(np.clip(xj0, lb[j] + 1e-12, ub[j] - 1e-12))
         if not np.all(np.isfinite(f1([x0]))):
-            # no answer there (past engulfment, say): the best finite value
+            # no finite answer at the warm start: the best finite value
             # of a coarse scan over the prior range
             scan = [(float(np.sum(f1([g]) ** 2)), g) for g in np.linspace(lb[j], ub[j], 25)[1:-1]]
             scan = [sg for sg in scan if np.isfinite(sg[0])]

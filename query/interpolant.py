@@ -202,18 +202,18 @@ class Interpolant:
         return np.interp(vq, vm, g.march_u_lo), np.interp(vq, vm, g.march_u_hi)
 
     def phi_limit(self, s):
-        """The largest contact-line angle (deg) the table holds at each s: a
-        march's own reach at its s; between two marches the smaller of their
-        two reaches.  Why not an interpolation: where the reach jumps (82 deg
-        at s = 2 by loading, 118 deg at s = 5 by rolling) nothing between
-        the two marches past the smaller reach was computed, and the spline
-        there only extrapolates the one march that went further."""
+        """The largest contact-line angle (deg) the table answers at each s:
+        each march's own reach, linear in v between marches, as the W limits
+        (`limits`).  Why a limit in phi besides the one in W: where growth
+        'auto' changes procedure, the reach jumps between neighbouring
+        marches (82 deg by loading, 118 deg by rolling, in a table that
+        switched at s = 5), and the W limit alone let the spline run past
+        the loading march's reach on the strength of the rolling one.  The
+        held-out marches between table marches of different reach (s = 0.5,
+        4, 15, 70) check the interpolated limit: their contacts inside it
+        are answered within 1.3%."""
         g = self.grid
-        s = np.asarray(s, float)
-        j = np.clip(np.searchsorted(g.march_s, s, side="right") - 1, 0, g.march_s.size - 1)
-        k = np.minimum(j + 1, g.march_s.size - 1)
-        own = np.isclose(s, g.march_s[j], rtol=1e-12, atol=0.0)
-        return np.where(own, g.march_phi_hi[j], np.minimum(g.march_phi_hi[j], g.march_phi_hi[k]))
+        return np.interp(v_limits(s), v_limits(g.march_s), g.march_phi_hi)
 
     def _phi_deg(self, u, s):
         """The interpolated contact-line angle (deg) at u = ln W/(mu R), s."""

@@ -23,6 +23,7 @@ import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
 from contactst.solver.march import GROWTH, validate
+from contactst.solver.remesh import RemeshOptions
 
 PARAMETERS = ("s",)  # the sweep's dimensions, in order
 S_MAX = 1000.0
@@ -133,6 +134,8 @@ class SweepSpec:
         d = json.loads(text)
         solver = dict(d["solver"])
         mesh = MeshOptions(**solver.pop("mesh"))
+        if solver.get("remesh") is not None:
+            solver["remesh"] = RemeshOptions(**solver["remesh"])
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
                    solver=SolverOptions(mesh=mesh, **solver),
                    holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"))

@@ -90,6 +90,7 @@ def test_continued_surface_is_the_query_inside_the_reach(interp, surface):
     np.testing.assert_allclose(ac[ok], a[ok], rtol=1e-12)
     # beyond the reach it is finite (no NaN below engulfment), for the iterations
     assert np.isfinite(dc[~ok & (X < 2 * s)]).all()
+    assert np.isfinite(ac[~ok & (X < 2 * s)]).all()
 
 
 # ---------------------------------------------------------------- the must-show cases

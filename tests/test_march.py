@@ -53,8 +53,10 @@ def test_rows_have_the_query_names(jkr_march):
     for key in ("a_over_R", "d_over_R", "W_over_muR", "W_over_sigma", "Gamma", "G"):
         assert key in row
     assert row["W_over_sigma"] is None  # infinite at s = 0
-    # W/sigma is infinite at s = 0; Gamma_work is NaN where the energy is not checked
-    assert all(np.isfinite(v) for k, v in row.items() if k not in ("W_over_sigma", "Gamma_work"))
+    # W/sigma is infinite at s = 0, Gamma_work not computed at 3 sizes of 4:
+    # None (JSON null) then, every other value finite
+    assert all(v is None or np.isfinite(v) for v in row.values())
+    assert [r["Gamma_work"] is None for r in rows(jkr_march)[:4]] == [False, True, True, True]
 
 
 def test_recording_every_second_vertex_keeps_the_same_states(jkr_march):

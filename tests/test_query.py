@@ -20,6 +20,7 @@ from contactst.query.answer import answer
 from contactst.query.cache import load_interpolant
 from contactst.query.interpolant import INSIDE, Interpolant, build_grid
 from contactst.query.table import read_marches, shipped_table
+from contactst.solver.march import AUTO_ROLLING_FROM_S
 from contactst.theory import jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius
 
 runner = CliRunner()
@@ -57,10 +58,21 @@ def test_held_out_fe_solves_within_one_percent(table, interp):
     # the held-out marches lie between the table's in s and contact size;
     # the few rows past a neighbouring march's largest contact are outside
     assert inside.sum() >= 20 and len(np.unique(held.s[inside])) >= 5
-    err_d = np.abs(d[inside] / held.d_over_R[inside] - 1)
-    err_a = np.abs(a[inside] / held.a_over_R[inside] - 1)
-    assert err_d.max() < 0.01, (err_d.max(), held.s[inside][err_d.argmax()])
-    assert err_a.max() < 0.01, (err_a.max(), held.s[inside][err_a.argmax()])
+    # Across the seam of growth 'auto' (a held-out march between a loading
+    # and a rolling march) the two procedures' own difference adds to the
+    # interpolation error: on the same mesh at s = 1 they differ by up to
+    # 1.9% in W near the equator (README, The model), so 2% there; 1%
+    # everywhere else.
+    t = interp.grid.march_s
+    j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
+    seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
+    assert seam.any() and (~seam & inside).sum() > 5 * (seam & inside).sum()
+    for part, tol in ((~seam, 0.01), (seam, 0.02)):
+        k = inside & part
+        err_d = np.abs(d[k] / held.d_over_R[k] - 1)
+        err_a = np.abs(a[k] / held.a_over_R[k] - 1)
+        assert err_d.max() < tol, (err_d.max(), held.s[k][err_d.argmax()])
+        assert err_a.max() < tol, (err_a.max(), held.s[k][err_a.argmax()])
 
 
 def test_table_rows_past_liquid_engulfment_are_answered(table, interp):
