@@ -8,11 +8,9 @@ beads are the Style-like set of the issue: ten radii log-spaced from 3 to
 30 um, (W, sigma) = (60, 40) mN/m, E = 3, 85, 250, 500 kPa.  Only the beads
 the table answers at the true (W, sigma) are kept, and each test asserts
 how many that is: on the softest gel (3 kPa) the beads sit past the
-equator (phi = 84-111 deg), which the shipped table reaches from s = 5 up
-(rolling marches); it answers 8 of the ten there.  The two it leaves out
-(R = 18 and 23 um, s = 2.2 and 1.7) fall where the table's loading marches
-stop at the equator.  A table that passed the equator at every s would
-cover them too: the counts are lower bounds."""
+equator (phi = 84-111 deg), which the shipped table reaches from s = 2 up
+(rolling marches); it answers all ten there.  The counts are lower
+bounds."""
 
 from __future__ import annotations
 
@@ -97,12 +95,12 @@ def test_continued_surface_is_the_query_inside_the_reach(interp, surface):
 
 def test_soft_gel_3kPa_recovers_W_and_sigma(interp, surface):
     """(60, 40) mN/m on E = 3 kPa: W and sigma within 5%, the truths inside
-    the 95% intervals.  Eight beads are inside the table (d/R 0.73-1.27,
+    the 95% intervals.  All ten beads are inside the table (d/R 0.73-1.27,
     contact line at 84-111 deg); with fewer than two the fit would refuse,
     and the test says so as an expected failure instead of passing."""
     beads, left_out = beads_for(interp, 3e3)
     n = len(beads)
-    assert n >= 1 and n + left_out.size == R_BEADS.size  # 8 of 10 on the shipped table
+    assert n >= 1 and n + left_out.size == R_BEADS.size  # 10 of 10 on the shipped table
     if n < MIN_BEADS:
         with pytest.raises(BadData, match=f"{n} bead"):
             fit_beads(beads, surface)
@@ -439,10 +437,11 @@ def test_beads_from_held_out_fe_marches_recover_W_and_sigma(surface, W_over_sigm
     of the table's held-out FE marches (s = 0.005 to 70, never seen by the
     interpolant), read along that march at W/(mu R) = (W/sigma) s, on a gel
     of mu = 1 kPa with sigma = 40 mN/m, so R = sigma/(mu s) runs from 8 mm
-    to 0.57 um.  At W/sigma = 1.5 the two smallest beads sink past the
-    equator (contact lines near 110 and 120 deg).  No noise: what is left is
-    the query's interpolation error (< 1% in d and a on these marches), so
-    W and sigma must come back within 1%."""
+    to 0.57 um.  At W/sigma = 1.5 the three smallest beads sink past the
+    equator (contact lines near 98, 111 and 118 deg).  No noise: what is
+    left is the query's interpolation error (< 1% in d and a on these
+    marches, 1.3% on the one across the seam of growth 'auto'), so W and
+    sigma must come back within 1%."""
     held = read_marches(shipped_table(), "holdout")
     mu, sigma = 1e3, 0.040
     R, d, a = [], [], []

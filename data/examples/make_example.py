@@ -9,9 +9,8 @@ issue; Xu et al. fitted 52-64 and 32-43 mN/m to Style et al.'s data).  d
 and a are the shipped table's answers (contactst.query) times (1 + 0.03
 eps), eps standard normal from numpy's default_rng(SEED), drawn gel by gel
 (all d, then all a).  --soft adds Style et al.'s softest gel, E = 3 kPa,
-with the beads the table answers (8 of 10: their contact lines sit at 84 to
-111 deg, past the equator; R = 18 and 23 um, at s = 2.2 and 1.7, fall where
-the table's loading marches stop at the equator)."""
+with the beads the table answers (all 10: their contact lines sit at 84 to
+111 deg, 9 of them past the equator)."""
 
 from __future__ import annotations
 
