@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from contactst.query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL,
-                                         Interpolant, contact_radius, phi_flat, v_limits, v_of)
+                                         Interpolant, contact_line_angle, v_limits, v_of)
 from contactst.theory import style_depth
 
 
@@ -34,7 +34,7 @@ class Surface:
         pts = np.column_stack([np.clip(np.log(X).ravel(), u0, u1),
                                np.clip(v_of(s, X).ravel(), v0, v1)])
         d = style_depth(X, s) * np.exp(self._cd(pts).reshape(X.shape))
-        a = contact_radius(phi_flat(d), self._cphi(pts).reshape(X.shape))
+        a = np.sin(contact_line_angle(d, self._cphi(pts).reshape(X.shape)))
         return d, a
 
     def reach(self, X, s):

@@ -100,9 +100,10 @@ def corrections(W_over_muR, s, d_over_R, phi_deg):
             np.log(np.radians(phi_deg) / phi_flat(d_over_R)))
 
 
-def contact_radius(phi_flat_rad, c_phi):
-    """a/R = sin phi of a contact line at phi = phi_flat exp(c_phi) on the sphere."""
-    return np.sin(np.minimum(phi_flat_rad * np.exp(c_phi), np.pi))
+def contact_line_angle(d_over_R, c_phi):
+    """The contact line's polar angle (rad) for depth d and correction c_phi:
+    phi_flat(d) exp(c_phi), at most pi; a/R = sin of it."""
+    return np.minimum(phi_flat(d_over_R) * np.exp(c_phi), np.pi)
 
 
 def phi_flat(d_over_R):
@@ -184,8 +185,7 @@ class Interpolant:
                                       np.asarray(d_over_R, float))
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(np.minimum(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)),
-                                         np.pi))
+            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v)))
 
     @property
     def s_max(self) -> float:
@@ -215,13 +215,17 @@ class Interpolant:
         g = self.grid
         return np.interp(v_limits(s), v_limits(g.march_s), g.march_phi_hi)
 
-    def _phi_deg(self, u, s):
-        """The interpolated contact-line angle (deg) at u = ln W/(mu R), s."""
+    def _corrections(self, u, s):
+        """(eq (12)'s d, c_d, c_phi) read off the grid at u = ln W/(mu R), s."""
         X = np.exp(u)
         v = v_of(s, X)
-        d = style_depth(X, s) * np.exp(self._bilinear(self.grid.c_d, u, v))
-        return np.degrees(np.minimum(phi_flat(d) * np.exp(self._bilinear(self.grid.c_phi, u, v)),
-                                     np.pi))
+        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v), \
+            self._bilinear(self.grid.c_phi, u, v)
+
+    def _phi_deg(self, u, s):
+        """The interpolated contact-line angle (deg) at u = ln W/(mu R), s."""
+        d12, c_d, c_phi = self._corrections(u, s)
+        return np.degrees(contact_line_angle(d12 * np.exp(c_d), c_phi))
 
     def evaluate(self, W_over_muR, s, extrapolate: bool = False):
         """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0.
@@ -245,30 +249,25 @@ class Interpolant:
         nearest = np.select([code == BELOW_SMALLEST, code == BEYOND_LARGEST, code == S_TOO_LARGE,
                              code == S_TOO_SMALL], [np.exp(lo), np.exp(hi), self.s_max, self.s_min],
                             np.nan)
+        d12, c_d, c_phi = self._corrections(u, s)
         # Past the contact-line angle the bracketing marches reached (1e-3:
         # the grid's own error in phi at the table's rows is 3.6e-4)
-        cand = np.flatnonzero(code.ravel() == INSIDE)
-        if cand.size:
-            uc, sc = u.ravel()[cand], s.ravel()[cand]
-            lim = self.phi_limit(sc)
-            over = self._phi_deg(uc, sc) > lim * (1 + 1e-3)
-            if over.any():
-                idx, uc, sc, lim = cand[over], uc[over], sc[over], lim[over]
-                # the W where phi reaches the limit: bisection in u (phi grows with W)
-                a_, b_ = lo.ravel()[idx].copy(), uc.copy()
-                for _ in range(50):
-                    mid = 0.5 * (a_ + b_)
-                    up = self._phi_deg(mid, sc) > lim
-                    b_, a_ = np.where(up, mid, b_), np.where(up, a_, mid)
-                code.flat[idx] = BEYOND_LARGEST
-                nearest.flat[idx] = np.exp(a_)
-        d12 = style_depth(X, s)
+        lim = self.phi_limit(s)
+        over = (code == INSIDE) & (np.degrees(contact_line_angle(d12 * np.exp(c_d), c_phi))
+                                   > lim * (1 + 1e-3))
+        if over.any():
+            # the W where phi reaches the limit: bisection in u (phi grows with W)
+            sc, lim_o = s[over], lim[over]
+            a_, b_ = lo[over], u[over]
+            for _ in range(50):
+                mid = 0.5 * (a_ + b_)
+                up = self._phi_deg(mid, sc) > lim_o
+                b_, a_ = np.where(up, mid, b_), np.where(up, a_, mid)
+            code[over] = BEYOND_LARGEST
+            nearest[over] = np.exp(a_)
         inside = code == INSIDE
-        v = v_of(s, X)
-        c_d = np.where(inside, self._bilinear(self.grid.c_d, u, v), 0.0)
-        c_phi = np.where(inside, self._bilinear(self.grid.c_phi, u, v), 0.0)
-        d = d12 * np.exp(c_d)
-        a = np.where(inside, contact_radius(phi_flat(d), c_phi), extrapolated(d, s)[0])
+        d = d12 * np.exp(np.where(inside, c_d, 0.0))
+        a = np.where(inside, np.sin(contact_line_angle(d, c_phi)), extrapolated(d, s)[0])
         if not extrapolate:
             d = np.where(inside, d, np.nan)
             a = np.where(inside, a, np.nan)
