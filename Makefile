@@ -13,7 +13,7 @@ TABLE_CSV := data/contactst-table.csv
 TABLE_WORK := data/.contactst-table.work.h5
 # What the table's numbers depend on: the solver, the sweep and the theory.
 TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
-FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png equator.png)
+FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png equator.png liquid.png)
 
 .PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check figures
 

@@ -175,20 +175,21 @@ FIGURES = {"fig3a": fig3a, "fig3b": fig3b, "fig4a": fig4a, "fig4bcd": fig4bcd, "
 
 
 def make_all(table: Path, out_dir: Path) -> list[Path]:
+    from .equator import fig_equator, marches_past_equator
+    from .liquid import fig_liquid, large_s_marches
+
     plt = _plt()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    table = Path(table)
+    # drawn only for tables that reach past the equator / have marches at s >= 20
+    optional = {"equator": (marches_past_equator, fig_equator),
+                "liquid": (large_s_marches, fig_liquid)}
+    makers = dict(FIGURES) | {name: make for name, (has, make) in optional.items() if has(table)}
     written = []
-    for name, make in FIGURES.items():
-        fig = make(Path(table))
+    for name, make in makers.items():
+        fig = make(table)
         path = out_dir / f"{name}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
-    from .equator import fig_equator, marches_past_equator
-    if marches_past_equator(Path(table)):  # only tables that reach past the equator
-        fig = fig_equator(Path(table))
-        path = out_dir / "equator.png"
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)

@@ -19,9 +19,10 @@ def test_all_figures_render(tmp_path):
     from contactst.figures.paper import FIGURES, make_all
 
     written = make_all(shipped_table(), tmp_path)
-    # the shipped table reaches past the equator (rolling from s = 5 up),
-    # so the continuity figure is drawn too
-    assert [p.stem for p in written] == list(FIGURES) + ["equator"]
+    # the shipped table reaches past the equator (rolling from s = 2 up) and
+    # has marches at s >= 20, so the continuity and liquid-limit figures are
+    # drawn too
+    assert [p.stem for p in written] == list(FIGURES) + ["equator", "liquid"]
     for p in written:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
 
