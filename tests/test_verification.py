@@ -101,3 +101,21 @@ def test_mesh_convergence(s, a_check, phi_max):
     w = [float(CubicSpline(np.log(r.a_over_R), r.W_over_muR)(np.log(a_check)))
          for r in (coarse, fine)]
     assert abs(w[0] / w[1] - 1) < 0.01
+
+
+def test_mesh_convergence_past_the_equator_at_s10():
+    """Past the equator (rolling, the table's fine zone to 3.5 R): halving
+    q - 1 from the default changes W/(mu R) at phi = 110 deg by less than 1%
+    (0.28% measured).  110 deg, not the issue's 120: the finer mesh's tip
+    folds at 114 deg (docs/past-equator-notes.md, 10.3); the pair q = 1.09 /
+    1.18 gives 0.22% at 120 deg."""
+    from scipy.interpolate import PchipInterpolator
+
+    w = []
+    for q in (MeshOptions().q, 1 + (MeshOptions().q - 1) / 2):
+        r = run_march(10.0, 150.0, SolverOptions(mesh=MeshOptions(q=q, r_fine=3.5),
+                                                 growth="rolling"))
+        assert np.degrees(r.phi[-1]) > 112 and np.all(r.quality[:, 1] > 0)
+        ok = np.isfinite(r.G)
+        w.append(float(PchipInterpolator(np.degrees(r.phi[ok]), r.G[ok])(110.0)))
+    assert abs(w[1] / w[0] - 1) < 0.01
