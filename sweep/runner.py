@@ -25,7 +25,7 @@ def run_point(point: dict, spec_json: str, role: str = "marches") -> dict:
     started, t0 = provenance.now(), time.perf_counter()
     result, failure = None, None
     try:
-        result = run_march(point["s"], spec.phi_max_deg, spec.solver_for(role))
+        result = run_march(point["s"], spec.phi_max_deg, spec.solver_for(role, point["s"]))
         failure = result.failure
         status = "complete" if failure is None else "partial"
     except Exception as err:  # noqa: BLE001 - recorded, reported, and the sweep goes on

@@ -291,6 +291,37 @@ def test_parse_s_values():
     assert SweepSpec(s_values=(1, 0, 1)).s_values == (0.0, 1.0)  # sorted, unique
 
 
+def test_mesh_from_s_picks_each_marchs_mesh_and_round_trips(tmp_path):
+    spec = SweepSpec(s_values=(1.0, 2.0), holdout_s=(1.5,),
+                     mesh_from_s=((1.5, {"q": 1.2}), (2.0, {"q": 1.25, "r_fine": 2.0})))
+    assert SweepSpec.from_json(spec.to_json()) == spec
+    assert spec.solver_for("marches", 1.0).mesh == spec.solver.mesh
+    assert spec.solver_for("marches", 2.0).mesh.q == 1.25
+    assert spec.solver_for("marches", 2.0).mesh.r_fine == 2.0
+    held = spec.solver_for("holdout", 1.5).mesh  # q = 1.2, shifted by half of its ring
+    assert held.q == 1.2 and held.r_inner == pytest.approx(spec.solver.mesh.r_inner * 1.2 ** 0.5)
+    assert with_overrides(spec, q=1.1).mesh_from_s == ()  # an explicit q is for every march
+    assert with_overrides(spec, a_max=0.05).mesh_from_s == spec.mesh_from_s
+    # each march stores the options it ran with
+    path = tmp_path / "m.h5"
+    run_sweep(SweepSpec(s_values=(0.0, 1.0), a_max=0.04, solver=preset("quick").solver,
+                        mesh_from_s=((1.0, {"q": 1.3}),)), path, jobs=1)
+    with h5py.File(path) as f:
+        qs = [json.loads(g.attrs["solver_options"])["mesh"]["q"] for g in f["marches"].values()]
+    assert qs == [1.15, 1.3]
+
+
+@pytest.mark.parametrize("pairs, message", [
+    (((1.0, {"q": 0.9}),), "q must be in"),
+    (((1.0, {"qq": 1.1}),), "unexpected keyword"),
+    (((2.0, {"q": 1.1}), (1.0, {"q": 1.2})), "must rise"),
+    (((1.0,),), "takes pairs"),
+])
+def test_mesh_from_s_refuses_bad_input(pairs, message):
+    with pytest.raises(ValueError, match=message):
+        SweepSpec(s_values=(1.0,), mesh_from_s=pairs)
+
+
 # --- Dask --------------------------------------------------------------------------------------
 
 def test_dask_local_cluster_gives_the_local_results(reference, tmp_path):
