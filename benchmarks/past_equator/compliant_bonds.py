@@ -34,7 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tip_resolution import capture  # noqa: E402
+from tip_resolution import capture, on_remeshed_tip  # noqa: E402
 
 from contactst.solver import MeshOptions  # noqa: E402
 from contactst.solver import equilibrium as eq  # noqa: E402
@@ -129,25 +129,16 @@ def tip_state(k: dict, h_ref: float, band: float):
     """The captured state on a polar tip of first ring h_ref, its bonds split
     into rigid ones and the band's (within `band` R of the contact line, in
     the reference), re-solved with all bonds rigid."""
-    hs, x, delta, saved = k["hs"], k["x"], k["delta"], k["saved"]
+    delta, saved = k["delta"], k["saved"]
     ro = rm.RemeshOptions(space="reference", h_ref=h_ref)
-    arrays, patch, log = rm.remesh_tip(hs, x, saved[0], ro)
-    new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
-    xn = rm.transfer(hs, x, new, patch)
-    kept = rm.map_nodes(hs.X, new.X, saved[0], allow_gone=True)
-    off_k = saved[1][kept >= 0]
-    kept = kept[kept >= 0]
-    sn = new.surface_nodes
-    added = np.setdiff1d(sn[new.X[0, sn] < new.X[0, kept[-1]]], kept)
-    off = new.positions(xn, added) - sphere_centre(delta)
-    nodes = np.concatenate([kept[:-1], added, kept[-1:]])
-    offs = np.vstack([off_k[:-1], off, off_k[-1:]])
+    new, xn, nodes, offs, _ = on_remeshed_tip(k, ro)
+    cl = nodes[-1]
     rigid = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
     rigid.bond(nodes, offs)
     xr = rigid.expand(rigid.restrict(xn, delta), xn)
     st = eq.solve_state(new, rigid, xr, delta, mode="load", load=0.0, nodal_guard=False,
                         min_jacobian=-1e3, max_iter=60)
-    soft = new.X[0, nodes] > new.X[0, kept[-1]] - band
+    soft = new.X[0, nodes] > new.X[0, cl] - band
     return new, st, nodes, offs, soft, sphere_centre(delta) + saved[1][-1], ro.radius
 
 

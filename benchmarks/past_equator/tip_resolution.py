@@ -69,19 +69,29 @@ def surface_stretch(hs, x, cl, xc, n=6):
     return out
 
 
-def resolve(k: dict, ro: rm.RemeshOptions) -> dict:
+def on_remeshed_tip(k: dict, ro: rm.RemeshOptions):
+    """A captured state on the remeshed tip: the new half-space, the state
+    transferred, and its bonded nodes and offsets (the contact line last;
+    the new surface nodes on bonded edges bonded where they are)."""
     hs, x, delta, saved = k["hs"], k["x"], k["delta"], k["saved"]
     arrays, patch, log = rm.remesh_tip(hs, x, saved[0], ro)
     new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
     xn = rm.transfer(hs, x, new, patch)
-    b = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
     kept = rm.map_nodes(hs.X, new.X, saved[0], allow_gone=True)
     off_k = saved[1][kept >= 0]
     kept = kept[kept >= 0]
     sn = new.surface_nodes
     added = np.setdiff1d(sn[new.X[0, sn] < new.X[0, kept[-1]]], kept)
     off = new.positions(xn, added) - sphere_centre(delta)
-    b.bond(np.concatenate([kept[:-1], added, kept[-1:]]), np.vstack([off_k[:-1], off, off_k[-1:]]))
+    return (new, xn, np.concatenate([kept[:-1], added, kept[-1:]]),
+            np.vstack([off_k[:-1], off, off_k[-1:]]), log)
+
+
+def resolve(k: dict, ro: rm.RemeshOptions) -> dict:
+    hs, x, delta, saved = k["hs"], k["x"], k["delta"], k["saved"]
+    new, xn, nodes, offs, log = on_remeshed_tip(k, ro)
+    b = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
+    b.bond(nodes, offs)
     xn = b.expand(b.restrict(xn, delta), xn)
     xc = sphere_centre(delta) + saved[1][-1]
     st = solve_state(new, b, xn, delta, mode="load", load=0.0, linear=LinearContext(new),
