@@ -9,28 +9,25 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
 import numpy as np
 
+from contactst.query.table import stored_marches
 from contactst.theory import style_depth
 
 
 def marches_past_equator(table: Path, margin_deg: float = 5.0) -> list[dict]:
     """The table's marches whose contact line passes 90 + margin deg (s > 0)."""
     out = []
-    with h5py.File(table, "r") as f:
-        for g in f.get("marches", {}).values():
-            if "G" not in g or float(g.attrs["s"]) <= 0:
-                continue
-            phi = np.degrees(g["phi"][()])
-            if phi.max() < 90.0 + margin_deg:
-                continue
-            m = {k: g[k][()] for k in ("phi", "a_over_R", "d_over_R", "G", "Gamma")}
-            ok = np.isfinite(m["G"]) & np.isfinite(m["d_over_R"])
-            m = {k: v[ok] for k, v in m.items()}
-            m["phi_deg"] = np.degrees(m["phi"])
-            m["s"] = float(g.attrs["s"])
-            out.append(m)
+    for m in stored_marches(table, names=("phi", "a_over_R", "d_over_R", "G", "Gamma")):
+        s = m.pop("s")
+        m.pop("group")
+        if s <= 0 or np.degrees(m["phi"]).max() < 90.0 + margin_deg:
+            continue
+        ok = np.isfinite(m["G"]) & np.isfinite(m["d_over_R"])
+        m = {k: v[ok] for k, v in m.items()}
+        m["phi_deg"] = np.degrees(m["phi"])
+        m["s"] = s
+        out.append(m)
     return sorted(out, key=lambda m: m["s"])
 
 

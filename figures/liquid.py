@@ -12,10 +12,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from contactst.query.table import stored_marches
 from contactst.theory import liquid_depth
 
 
@@ -28,24 +28,20 @@ def large_s_marches(table: Path, s_min: float = 20.0) -> list[dict]:
     falls anywhere past the seed: the interpolation in W/sigma needs it to
     rise)."""
     out = []
-    with h5py.File(table, "r") as f:
-        if f.attrs.get("format") != "contactst-sweep":
-            raise ValueError(f"{table} is not a contactst sweep file")
-        for group in ("marches", "holdout"):
-            for g in f.get(group, {}).values():
-                s = float(g.attrs["s"])
-                if "G" not in g or s < s_min:
-                    continue
-                w, d, phi = g["G"][()] / s, g["d_over_R"][()], np.degrees(g["phi"][()])
-                ok = np.isfinite(w) & np.isfinite(d)
-                w, d, phi = w[ok], d[ok], phi[ok]
-                falls = np.flatnonzero(np.diff(w) <= 0)
-                if np.any(w[falls + 1] > SEED_W_OVER_SIGMA):
-                    raise ValueError(f"W/sigma falls past the seed in the march at s = {s:g}")
-                start = falls[-1] + 1 if falls.size else 0
-                if w.size - start < 4:
-                    continue
-                out.append(dict(s=s, w=w[start:], d=d[start:], phi=phi[start:]))
+    for g in stored_marches(table, ("marches", "holdout"), ("G", "d_over_R", "phi")):
+        s = g["s"]
+        if s < s_min:
+            continue
+        w, d, phi = g["G"] / s, g["d_over_R"], np.degrees(g["phi"])
+        ok = np.isfinite(w) & np.isfinite(d)
+        w, d, phi = w[ok], d[ok], phi[ok]
+        falls = np.flatnonzero(np.diff(w) <= 0)
+        if np.any(w[falls + 1] > SEED_W_OVER_SIGMA):
+            raise ValueError(f"W/sigma falls past the seed in the march at s = {s:g}")
+        start = falls[-1] + 1 if falls.size else 0
+        if w.size - start < 4:
+            continue
+        out.append(dict(s=s, w=w[start:], d=d[start:], phi=phi[start:]))
     return sorted(out, key=lambda m: m["s"])
 
 

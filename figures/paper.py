@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 from contactst.query.cache import load_interpolant
+from contactst.query.table import stored_marches
 from contactst.theory import (jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius,
                               style_contact_radius, style_depth)
 
@@ -27,11 +27,8 @@ def _plt():
 
 def _march(table: Path, s: float) -> dict:
     """The stored march nearest to s (its arrays by name, and its s)."""
-    with h5py.File(table, "r") as f:
-        groups = [g for g in f["marches"].values() if "G" in g]
-        g = min(groups, key=lambda g: abs(float(g.attrs["s"]) - s))
-        out = {k: g[k][()] for k in g}
-        out["s"] = float(g.attrs["s"])
+    out = min(stored_marches(table), key=lambda g: abs(g["s"] - s))
+    out.pop("group")
     ok = np.isfinite(out["W_over_muR"])
     for k, v in list(out.items()):
         if isinstance(v, np.ndarray) and v.shape[:1] == ok.shape:
@@ -40,8 +37,7 @@ def _march(table: Path, s: float) -> dict:
 
 
 def _table_s(table: Path) -> np.ndarray:
-    with h5py.File(table, "r") as f:
-        return np.array(sorted(float(g.attrs["s"]) for g in f["marches"].values() if "G" in g))
+    return np.array(sorted(m["s"] for m in stored_marches(table, names=())))
 
 
 def _against_limit(x, m, x_theory, d_theory, a_theory, limit: str, xlabel: str, title: str,

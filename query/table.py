@@ -43,34 +43,49 @@ def fingerprint(path: Path) -> str:
     return h.hexdigest()[:20]
 
 
-def read_marches(path: Path, group: str = "marches") -> Marches:
-    """The rows of every march in `group` ('marches': the table; 'holdout':
-    the held-out marches) with a finite W, in grid order."""
+def stored_marches(path: Path, groups=("marches",), names=None) -> list[dict]:
+    """Every finished march (one with G) of the sweep file's `groups`, in
+    grid order, as a dict of its datasets (all, or only `names`) plus its
+    's' and 'group'.  A ValueError if the file is not a readable contactst
+    sweep file.  The one reader of march groups; h5py is imported here, not
+    at the top, so that a query starts fast."""
     import h5py
 
-    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg")}
     try:
         f = h5py.File(path, "r")
     except OSError as err:
         raise ValueError(f"{path} is not a readable HDF5 file ({err})") from None
+    out = []
     with f:
         if f.attrs.get("format") != "contactst-sweep":
             raise ValueError(f"{path} is not a contactst sweep file")
-        # groups in grid order: their names start with the grid index (as
-        # sweep.grid.label_index reads them; not imported, because
-        # contactst.sweep pulls in the solver and a query must start fast)
-        for _, g in sorted(f.get(group, {}).items(), key=lambda kv: int(kv[0].split("_", 1)[0])):
-            if "G" not in g:
-                continue  # a failed march: no rows
-            W, d, a = g["W_over_muR"][()], g["d_over_R"][()], g["a_over_R"][()]
-            # a row is usable only with all three finite and positive: one NaN
-            # would spoil the whole spline
-            ok = np.isfinite(W) & (W > 0) & np.isfinite(d) & (d > 0) & np.isfinite(a) & (a > 0)
-            cols["s"].append(np.full(int(ok.sum()), float(g.attrs["s"])))
-            cols["W_over_muR"].append(W[ok])
-            cols["d_over_R"].append(d[ok])
-            cols["a_over_R"].append(a[ok])
-            cols["phi_deg"].append(np.degrees(g["phi"][()][ok]))
+        for group in groups:
+            # groups in grid order: their names start with the grid index (as
+            # sweep.grid.label_index reads them; not imported, because
+            # contactst.sweep pulls in the solver)
+            for _, g in sorted(f.get(group, {}).items(),
+                               key=lambda kv: int(kv[0].split("_", 1)[0])):
+                if "G" not in g:
+                    continue  # a failed march: no rows
+                keys = [k for k in g if isinstance(g[k], h5py.Dataset)] if names is None else names
+                out.append({k: g[k][()] for k in keys} | {"s": float(g.attrs["s"]), "group": group})
+    return out
+
+
+def read_marches(path: Path, group: str = "marches") -> Marches:
+    """The rows of every march in `group` ('marches': the table; 'holdout':
+    the held-out marches) with a finite W, in grid order."""
+    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg")}
+    for m in stored_marches(path, (group,), ("W_over_muR", "d_over_R", "a_over_R", "phi")):
+        W, d, a = m["W_over_muR"], m["d_over_R"], m["a_over_R"]
+        # a row is usable only with all three finite and positive: one NaN
+        # would spoil the whole spline
+        ok = np.isfinite(W) & (W > 0) & np.isfinite(d) & (d > 0) & np.isfinite(a) & (a > 0)
+        cols["s"].append(np.full(int(ok.sum()), m["s"]))
+        cols["W_over_muR"].append(W[ok])
+        cols["d_over_R"].append(d[ok])
+        cols["a_over_R"].append(a[ok])
+        cols["phi_deg"].append(np.degrees(m["phi"][ok]))
     if not cols["s"] or not sum(c.size for c in cols["s"]):
         raise ValueError(f"{path} has no finished marches in /{group}")
     return Marches(**{k: np.concatenate(v) for k, v in cols.items()})
