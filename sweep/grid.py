@@ -51,9 +51,10 @@ class SweepSpec:
               mesh values instead of solver.mesh's (the last pair that
               applies).  Why: past the equator coarser cells at the contact
               line fold later, so at large s, where they cost little
-              accuracy, they carry the table further
-              (docs/past-equator-notes.md, section 10).  Each march's own
-              options are in its group's solver_options.
+              accuracy, they carry a march further (docs/past-equator-
+              notes.md, 10.2 and 10.6; the published preset does not use
+              it).  Each march's own options are in its group's
+              solver_options.
     """
 
     s_values: tuple[float, ...]
