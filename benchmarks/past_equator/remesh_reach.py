@@ -81,12 +81,17 @@ def main():
     for s in args.s:
         for name, js in variants:
             remesh = None if js == "none" else json.loads(js)
-            row = dict(variant=name) | run(s, args.q, remesh, args.phi_max)
-            rows.append(row)
-            print(json.dumps({k: v for k, v in row.items() if k not in ("states", "remesh_log")}),
-                  flush=True)
-            with open(args.out, "w") as f:
-                json.dump(rows, f, indent=1, default=float)
+            record(rows, dict(variant=name) | run(s, args.q, remesh, args.phi_max), args.out)
+
+
+def record(rows: list, row: dict, out: str) -> None:
+    """Append a run's row, print its summary (without the per-state arrays)
+    and rewrite the JSON file with every row so far."""
+    rows.append(row)
+    print(json.dumps({k: v for k, v in row.items() if k not in ("states", "remesh_log")}),
+          flush=True)
+    with open(out, "w") as f:
+        json.dump(rows, f, indent=1, default=float)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ import numpy as np
 
 from contactst.solver import rolling
 from contactst.solver.bulk import Bulk
-from remesh_reach import run
+from remesh_reach import record, run
 
 EXCLUDE: list[np.ndarray] = []   # reference positions (2,) of the excluded vertices
 QUAD = [False]                     # exclude the tip cells from the quadrature guard too
@@ -90,11 +90,7 @@ def main():
         EXCLUDE.clear()
         row = dict(variant="tip-excluded nodal guard" + (" and quadrature guard" if QUAD[0] else "")) | run(
             s, args.q, None if args.remesh == "none" else json.loads(args.remesh), 150.0)
-        rows.append(row)
-        print(json.dumps({k: v for k, v in row.items() if k not in ("states", "remesh_log")}),
-              flush=True)
-        with open(args.out, "w") as f:
-            json.dump(rows, f, indent=1, default=float)
+        record(rows, row, args.out)
 
 
 if __name__ == "__main__":
