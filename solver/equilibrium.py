@@ -176,7 +176,7 @@ class LinearContext:
             self._maps = (key, self._pattern.for_bonds(bonds))
         m = self._maps[1]
         M, upper = self._pattern.matrix(hs.bulk.tangent_values(x),
-                                        hs.s * hs.surface.local_hessians(x).ravel(), m)
+                                        hs.surface_hessian_values(x), m)
         return _Embedded(self.solver.factorize(M, "march", upper), m["pos"], self._pattern.n)
 
 

@@ -200,15 +200,19 @@ def validate(s: float, phi_max_deg: float, growth: str = "loading") -> None:
 
 
 def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
-              options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
-    """March the contact from the seed to the contact angle phi_max_deg."""
+              options: SolverOptions = SolverOptions(), progress=None,
+              surface_elasticity: dict | None = None) -> MarchResult:
+    """March the contact from the seed to the contact angle phi_max_deg.
+
+    `surface_elasticity`: moduli of surface_stress.SurfaceLaw on top of s
+    (areal_modulus, skin); None, the paper's model, is the default."""
     validate(s, phi_max_deg, options.growth)
     if options.growth == "auto":
         rolling = s >= AUTO_ROLLING_FROM_S
         result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
                            replace(options, growth="rolling" if rolling else "loading",
                                    record_every=1 if rolling else options.record_every),
-                           progress)
+                           progress, surface_elasticity)
         result.options = result.options | {"growth": "auto"}
         if not rolling and phi_max_deg > MAX_PHI_DEG and result.failure is None:
             result.failure = (f"growth 'auto' grows by loading below s = {AUTO_ROLLING_FROM_S:g}, "
@@ -227,9 +231,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         raise ValueError("a_seed must be < 0.5 R")
     if options.growth == "rolling":
         from .rolling import run_rolling_march
-        return run_rolling_march(s, phi_max_deg, options, progress)
+        return run_rolling_march(s, phi_max_deg, options, progress, surface_elasticity)
     t_start = time.perf_counter()
-    hs = HalfSpace(s, options.mesh)
+    hs = HalfSpace(s, options.mesh, surface_elasticity=surface_elasticity)
     bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
     nodes = hs.surface_nodes
     Xr = hs.X[0, nodes]
@@ -394,7 +398,8 @@ def finish(hs: HalfSpace, s: float, options: SolverOptions, rec: dict, failure: 
         profiles_r=arr["pr"].reshape(n, -1), profiles_z=arr["pz"].reshape(n, -1),
         newton_iterations=arr["it"].astype(int), factorizations=arr["nf"].astype(int),
         n_dofs=hs.n_dofs,
-        options=options.as_dict() | {"domain_radius": hs.domain_radius},
+        options=options.as_dict() | {"domain_radius": hs.domain_radius}
+        | ({"surface_elasticity": hs.surface_elasticity} if hs.surface_elasticity else {}),
         wall_time=time.perf_counter() - t_start, failure=failure)
 
 

@@ -182,8 +182,7 @@ def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
     verts = ahead[ahead < n_vertices]
     cells = np.nonzero(np.isin(hs.mesh.t, verts).any(axis=0))[0]
     points, tri = refine_cells(hs.mesh.p, hs.mesh.t, cells)
-    new = HalfSpace(hs.s, hs.mesh_options,
-                    arrays=(points, tri, hs.far_vertices, hs.domain_radius))
+    new = hs.on_mesh((points, tri, hs.far_vertices, hs.domain_radius))
     x = transfer(hs, state.x, new)
     bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
     bonds.bond(node_map(hs.X, new.X, saved[0]), saved[1])
@@ -225,7 +224,7 @@ def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_
     ro = options.remesh
     try:
         arrays, patch, entry = remesh_tip(hs, state.x, saved[0], ro)
-        new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
+        new = hs.on_mesh(arrays)
         x = pull_back(hs, state.x, new, patch)
         bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
         kept = map_nodes(hs.X, new.X, saved[0], allow_gone=True)
@@ -277,10 +276,11 @@ def _remesh_trigger(hs: HalfSpace, state: State, bonds: BondedSet, node: int, ro
 
 
 def run_rolling_march(s: float, phi_max_deg: float = 150.0,
-                      options: SolverOptions = SolverOptions(), progress=None) -> MarchResult:
+                      options: SolverOptions = SolverOptions(), progress=None,
+                      surface_elasticity: dict | None = None) -> MarchResult:
     """March the contact at zero load from the seed to the contact angle phi_max_deg."""
     t_start = time.perf_counter()
-    hs = HalfSpace(s, options.mesh)
+    hs = HalfSpace(s, options.mesh, surface_elasticity=surface_elasticity)
     bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
     nodes = hs.surface_nodes
     Xr = hs.X[0, nodes]

@@ -10,6 +10,14 @@ The energy is included on the whole top surface, as in the paper: the part in
 contact is bonded to the sphere and only translates with it, which leaves its
 area unchanged, so only the free part contributes to the residual.  The
 gradient and Hessian below are exact derivatives of the quadrature of A.
+
+A surface with a strain-dependent surface stress (surface_stress.py) has an
+energy per unit reference area psi(lambda_s, lambda_theta) of its two
+stretches, along the surface (|x'| / |X'|) and around the axis (x_r / X_r).
+``strains`` gives lambda - 1 at every Gauss point and ``law_terms`` the
+energy's gradient and element Hessians for a law; the area terms above are
+the law s lambda_s lambda_theta, kept separate because the paper's model
+needs nothing else.
 """
 
 from __future__ import annotations
@@ -59,12 +67,60 @@ class Surface:
         u = self.positions(x) - self.X
         r0 = np.einsum("ag,eac->ecg", N, self.X)[:, 0]
         dr = np.einsum("ag,eac->ecg", N, u)[:, 0]
+        n0, n1, dn = self._length_change(u)
+        return float(2 * np.pi * np.sum((dr * n1 + r0 * dn) * WEIGHTS))
+
+    def _length_change(self, u: np.ndarray):
+        """|X'|, |x'| and |x'| - |X'| at the Gauss points, the last without
+        cancellation."""
         t0 = np.einsum("ag,eac->ecg", DN, self.X)
         dt = np.einsum("ag,eac->ecg", DN, u)
         n0 = np.sqrt(np.sum(t0 ** 2, axis=1))
         n1 = np.sqrt(np.sum((t0 + dt) ** 2, axis=1))
-        dn = (2 * np.sum(t0 * dt, axis=1) + np.sum(dt ** 2, axis=1)) / (n1 + n0)
-        return float(2 * np.pi * np.sum((dr * n1 + r0 * dn) * WEIGHTS))
+        return n0, n1, (2 * np.sum(t0 * dt, axis=1) + np.sum(dt ** 2, axis=1)) / (n1 + n0)
+
+    def reference_density(self) -> np.ndarray:
+        """A_g (Ne, G): the reference area carried by each Gauss point."""
+        rq, _, tn = self._area_density(self.X)
+        return 2 * np.pi * rq * tn * WEIGHTS
+
+    def strains(self, x: np.ndarray):
+        """lambda_s - 1 and lambda_theta - 1 at the Gauss points (Ne, G)."""
+        u = self.positions(x) - self.X
+        n0, _, dn = self._length_change(u)
+        r0 = np.einsum("ag,eac->ecg", N, self.X)[:, 0]
+        dr = np.einsum("ag,eac->ecg", N, u)[:, 0]
+        return dn / n0, dr / r0
+
+    def law_terms(self, x: np.ndarray, law, n_dofs: int):
+        """The surface energy of `law` (surface_stress.SurfaceLaw): its global
+        gradient and its element Hessians (Ne, 6, 6), in the local dof order."""
+        pos = self.positions(x)
+        u = pos - self.X
+        rq, t, tn = self._area_density(pos)
+        T0, _, dn = self._length_change(u)            # |X'|, |x'| - |X'|
+        R0 = np.einsum("ag,eac->ecg", N, self.X)[:, 0]
+        ls = 1 + dn / T0
+        lt = 1 + np.einsum("ag,eac->ecg", N, u)[:, 0] / R0
+        A = self.reference_density()
+        e_hat = t / tn[:, None]
+        Ne, G = rq.shape
+        # d lambda_s / d(local dofs) = e_i N'_a / |X'| ; d lambda_theta = N_a / X_r (r only)
+        dls = np.concatenate([np.einsum("ag,eg->ega", DN, e_hat[:, 0] / T0),
+                              np.einsum("ag,eg->ega", DN, e_hat[:, 1] / T0)], axis=2)
+        dlt = np.concatenate([np.einsum("ag,eg->ega", N, 1 / R0), np.zeros((Ne, G, 3))], axis=2)
+        ps, pt = law.first(ls, lt)
+        pss, pst, ptt = law.second(ls, lt)
+        g = np.einsum("ega,eg->ea", dls, A * ps) + np.einsum("ega,eg->ea", dlt, A * pt)
+        grad = np.bincount(self.dofs.ravel(), g.ravel(), minlength=n_dofs)
+        H = (np.einsum("ega,egb,eg->eab", dls, dls, A * pss)
+             + np.einsum("ega,egb,eg->eab", dls, dlt, A * pst)
+             + np.einsum("ega,egb,eg->eab", dlt, dls, A * pst)
+             + np.einsum("ega,egb,eg->eab", dlt, dlt, A * ptt))
+        # psi_s d^2 lambda_s: N'_a N'_b (delta_ij - e_i e_j) / (|x'| |X'|)
+        proj = np.eye(2)[None, :, :, None] - e_hat[:, :, None] * e_hat[:, None, :]
+        H2 = np.einsum("eijg,ag,bg,eg->eiajb", proj, DN, DN, A * ps / (tn * T0))
+        return grad, H + H2.reshape(Ne, 6, 6)
 
     def area_gradient(self, x: np.ndarray, n_dofs: int) -> np.ndarray:
         rq, t, tn = self._area_density(self.positions(x))

@@ -26,6 +26,19 @@ def load(path: str) -> dict:
     return dict(phi=np.degrees(z["phi"][ok]), G=z["G"][ok], d=z["d"][ok], s=float(z["s"]))
 
 
+def relative_at(r: dict, ref: dict, phis, key: str = "G") -> list:
+    """r[key] / ref[key] - 1 at the angles phis (PCHIP in phi), None where
+    either march did not reach."""
+    out = []
+    for p in phis:
+        if r["phi"][-1] < p or ref["phi"][-1] < p:
+            out.append(None)
+        else:
+            out.append(float(PchipInterpolator(r["phi"], r[key])(p)
+                             / PchipInterpolator(ref["phi"], ref[key])(p) - 1))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dir", default=str(Path(__file__).parent / "results" / "meshq"))
@@ -45,13 +58,8 @@ def main():
     print("q      reach(deg)  " + "  ".join(f"{p:>7.0f}" for p in args.phi))
     for q in sorted(runs):
         r = runs[q]
-        cells = []
-        for p in args.phi:
-            if r["phi"][-1] < p or ref["phi"][-1] < p:
-                cells.append("      -")
-                continue
-            g = PchipInterpolator(r["phi"], r["G"])(p) / PchipInterpolator(ref["phi"], ref["G"])(p) - 1
-            cells.append(f"{100 * g:+6.2f}%")
+        cells = ["      -" if g is None else f"{100 * g:+6.2f}%"
+                 for g in relative_at(r, ref, args.phi)]
         print(f"{q:<6g} {r['phi'][-1]:9.1f}   " + "  ".join(cells))
     print("\nd/R against eq (12) at the FE's W, states past 85 deg:")
     for q in sorted(runs):

@@ -1,6 +1,6 @@
 """Reach of the zero-load (rolling) march past the equator: phi reached per s and mesh.
 
-    python reach.py --s 100 10 --q 1.15 1.06 [--diagonal flipped] [--out file.json]
+    python reach.py --s 100 10 --q 1.15 1.06 [--skin 0 0.03] [--out file.json]
 
 Prints, per run, the last recorded contact angle phi (deg), why the march
 stopped, the worst J over the recorded states, and the oracle checks
@@ -46,6 +46,10 @@ def main():
     ap.add_argument("--s", type=float, nargs="+", default=[100.0, 10.0])
     ap.add_argument("--q", type=float, nargs="+", default=[1.15, 1.06])
     ap.add_argument("--phi-max", type=float, default=150.0)
+    ap.add_argument("--areal-modulus", type=float, nargs="+", default=[0.0],
+                    help="surface elasticity Lambda/(mu R) (solver/surface_stress.py)")
+    ap.add_argument("--skin", type=float, nargs="+", default=[0.0],
+                    help="skin thickness ell/R (solver/surface_stress.py)")
     ap.add_argument("--mesh", nargs="*", default=[], help="extra MeshOptions key=value")
     ap.add_argument("--solver", nargs="*", default=[], help="extra SolverOptions key=value")
     ap.add_argument("--out", default=None)
@@ -64,32 +68,34 @@ def main():
         return d
 
     rows = []
-    for q in args.q:
-        for s in args.s:
-            mesh = MeshOptions(q=q, **parse(args.mesh))
-            opts = SolverOptions(mesh=mesh, growth="rolling", **parse(args.solver))
-            r = run_march(s, args.phi_max, opts)
-            row = dict(q=q, mesh=parse(args.mesh), solver=parse(args.solver)) | summary(r)
-            qual = getattr(r, "quality", None)
-            if qual is not None and qual.size:
-                row["min_J_quad"] = float(qual[:, 0].min())
-                row["min_J_nodes"] = float(qual[:, 1].min())
-            log = getattr(r, "remesh_log", [])
-            row["refinements"] = len(log)
-            if log:
-                row["remesh_transfer_rel"] = max(abs(e["energy_transfer"] / e["energy_old"] - 1)
-                                                 for e in log)
-                row["remesh_jump_sum"] = float(sum(e["energy_new"] - e["energy_old"] for e in log))
-                row["remesh_jump_rel_to_final"] = row["remesh_jump_sum"] / float(r.gamma_energy[-1])
-                row["remesh_phi"] = [round(e["phi_deg"], 1) for e in log]
-            print(json.dumps(row), flush=True)
-            if args.save:
-                np.savez(f"{args.save}-s{s:g}-q{q:g}.npz", phi=r.phi, a=r.a_over_R, d=r.d_over_R,
-                         d_raw=r.d_raw, G=r.G, G_noise=r.G_noise, ge=r.gamma_energy,
-                         gw=r.gamma_work, area=r.area, s=r.s,
-                         quality=getattr(r, "quality", np.zeros((0, 2))),
-                         remesh_phi=np.array([e["phi_deg"] for e in getattr(r, "remesh_log", [])]))
-            rows.append(row)
+    runs = [(q, s, {k: v for k, v in (("areal_modulus", L), ("skin", M)) if v})
+            for q in args.q for s in args.s for L in args.areal_modulus for M in args.skin]
+    for q, s, surf in runs:
+        mesh = MeshOptions(q=q, **parse(args.mesh))
+        opts = SolverOptions(mesh=mesh, growth="rolling", **parse(args.solver))
+        r = run_march(s, args.phi_max, opts, surface_elasticity=surf)
+        row = dict(q=q, surface_elasticity=surf, mesh=parse(args.mesh), solver=parse(args.solver)) | summary(r)
+        qual = getattr(r, "quality", None)
+        if qual is not None and qual.size:
+            row["min_J_quad"] = float(qual[:, 0].min())
+            row["min_J_nodes"] = float(qual[:, 1].min())
+        log = getattr(r, "remesh_log", [])
+        row["refinements"] = len(log)
+        if log:
+            row["remesh_transfer_rel"] = max(abs(e["energy_transfer"] / e["energy_old"] - 1)
+                                             for e in log)
+            row["remesh_jump_sum"] = float(sum(e["energy_new"] - e["energy_old"] for e in log))
+            row["remesh_jump_rel_to_final"] = row["remesh_jump_sum"] / float(r.gamma_energy[-1])
+            row["remesh_phi"] = [round(e["phi_deg"], 1) for e in log]
+        print(json.dumps(row), flush=True)
+        if args.save:
+            tag = "".join(f"-{k}{v:g}" for k, v in surf.items())
+            np.savez(f"{args.save}-s{s:g}-q{q:g}{tag}.npz", phi=r.phi, a=r.a_over_R, d=r.d_over_R,
+                     d_raw=r.d_raw, G=r.G, G_noise=r.G_noise, ge=r.gamma_energy,
+                     gw=r.gamma_work, area=r.area, s=r.s,
+                     quality=getattr(r, "quality", np.zeros((0, 2))),
+                     remesh_phi=np.array([e["phi_deg"] for e in getattr(r, "remesh_log", [])]))
+        rows.append(row)
     if args.out:
         with open(args.out, "w") as f:
             json.dump(rows, f, indent=1)

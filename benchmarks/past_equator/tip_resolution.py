@@ -32,7 +32,6 @@ from contactst.solver import remesh as rm
 from contactst.solver import rolling
 from contactst.solver.contact import BondedSet, polar_angle, sphere_centre
 from contactst.solver.equilibrium import LinearContext, solve_state
-from contactst.solver.halfspace import HalfSpace
 
 
 def capture(s: float, mesh: MeshOptions):
@@ -75,7 +74,7 @@ def on_remeshed_tip(k: dict, ro: rm.RemeshOptions):
     the new surface nodes on bonded edges bonded where they are)."""
     hs, x, delta, saved = k["hs"], k["x"], k["delta"], k["saved"]
     arrays, patch, log = rm.remesh_tip(hs, x, saved[0], ro)
-    new = HalfSpace(hs.s, hs.mesh_options, arrays=arrays)
+    new = hs.on_mesh(arrays)
     xn = rm.transfer(hs, x, new, patch)
     kept = rm.map_nodes(hs.X, new.X, saved[0], allow_gone=True)
     off_k = saved[1][kept >= 0]
