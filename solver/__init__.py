@@ -7,7 +7,8 @@ One call runs the paper's load/unload march for one s = sigma/(mu R)::
     result.a_over_R, result.d_over_R, result.W_over_muR, result.W_over_sigma
 
 Where things are: the mesh in ``mesh``, the material in ``neohooke``, the bulk
-integrals in ``bulk``, surface tension in ``surface``, the sphere and the
+integrals in ``bulk``, surface tension in ``surface`` (surface elasticity on
+top of it in ``surface_stress``), the sphere and the
 bonded contact in ``contact``, Newton in ``equilibrium``, the march in
 ``march``, G = dGamma/dA in ``release_rate``.
 """
