@@ -26,7 +26,16 @@ def solve(
                                     "unload at each size; stops at the equator) or 'rolling' "
                                     "(at zero load; phi up to 170 deg allowed, the march stops "
                                     "where a cell at the contact line would invert) or 'auto' "
-                                    "(rolling from s = 5 up, loading below)."),
+                                    "(rolling from s = 2 up, loading below)."),
+    areal_modulus: float = typer.Option(0.0, "--areal-modulus",
+                                        help="Surface elasticity Lambda/(mu R), dimensionless: the "
+                                             "surface stress is sigma + Lambda (J_s - 1), J_s the "
+                                             "surface's areal stretch (default 0: the paper's "
+                                             "constant surface tension)."),
+    skin: float = typer.Option(0.0, "--skin",
+                               help="A neo-Hookean skin of the gel of thickness ell/R, dimensionless "
+                                    "(default 0).  Surface elasticity is an extension beyond the "
+                                    "paper: the sweep and the query do not carry it."),
     stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
     as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress line on stderr."),
@@ -39,9 +48,10 @@ def solve(
         raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
     opts = SolverOptions(growth=growth.value) if q is None else \
         SolverOptions(mesh=MeshOptions(q=q), growth=growth.value)
+    surface = {k: v for k, v in (("areal_modulus", areal_modulus), ("skin", skin)) if v}
     progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
-        result = run_march(s, phi_max, opts, progress=progress)
+        result = run_march(s, phi_max, opts, progress=progress, surface_elasticity=surface)
     except (ValueError, ConvergenceError) as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
@@ -52,7 +62,9 @@ def solve(
         for row in table:
             typer.echo(json.dumps(row))
     else:
-        typer.echo(f"# s = sigma/(mu R) = {s:g}; {result.n_dofs} unknowns; "
+        law = "".join(f"; {name} = {v:g}" for name, v in (("Lambda/(mu R)", areal_modulus),
+                                                             ("skin ell/R", skin)) if v)
+        typer.echo(f"# s = sigma/(mu R) = {s:g}{law}; {result.n_dofs} unknowns; "
                    f"{result.wall_time:.1f} s wall. All columns dimensionless: "
                    "a/R, d/R, W/(mu R), W/sigma, Gamma/(mu R^3).")
         typer.echo(f"{'phi[deg]':>9} {'a/R':>9} {'d/R':>10} {'W/muR':>11} {'W/sigma':>10} "

@@ -35,6 +35,20 @@ def test_cli_refuses_contact_past_equator():
     assert "phi" in result.output
 
 
+@pytest.mark.parametrize("flag", ["--areal-modulus", "--skin"])
+def test_cli_refuses_negative_surface_moduli(flag):
+    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "10", flag, "-0.1"])
+    assert result.exit_code == 2
+    assert "must be >= 0" in result.output
+
+
+def test_cli_surface_elasticity_is_said_in_the_header():
+    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "6", "--mesh-ratio", "1.12",
+                                      "--areal-modulus", "0.5", "--quiet"])
+    assert result.exit_code == 0, result.output
+    assert "Lambda/(mu R) = 0.5" in result.output.splitlines()[0]
+
+
 def test_cli_refuses_unknown_growth():
     for cmd in (["solve", "--s", "1", "--phi-max", "10"],
                 ["sweep", "--preset", "quick", "--s", "1", "-o", "never-written.h5"]):
