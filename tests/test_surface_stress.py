@@ -1,11 +1,10 @@
-"""Surface elasticity (solver/surface_stress.py) against calculus and geometry:
-the energy of known uniform stretches, residual and tangent as derivatives,
-and the law s lambda_s lambda_theta as the paper's surface tension."""
+"""Surface elasticity (solver/surface_stress.py) against geometry: the energy
+of a known uniform stretch, and the law s lambda_s lambda_theta as the paper's
+surface tension.  Residual and tangent as derivatives: tests/test_kernels.py."""
 
 import numpy as np
 import pytest
 
-from contactst.solver import neohooke
 from contactst.solver.halfspace import HalfSpace
 from contactst.solver.mesh import MeshOptions
 from contactst.solver.surface_stress import SurfaceLaw
@@ -17,21 +16,6 @@ LAWS = [dict(areal_modulus=0.7), dict(skin=0.3), dict(areal_modulus=0.2, skin=0.
 @pytest.fixture(scope="module", params=LAWS, ids=lambda d: ",".join(d))
 def elastic_surface(request):
     return HalfSpace(2.0, SMALL, surface_elasticity=request.param)
-
-
-def regular_state(hs, seed):
-    """A random state that is regular at the axis (u_r ~ r there): the skin
-    has lambda_theta^2 in it, and a random u_r of 1e-2 at r = 1e-3 would
-    turn the hoop stretch negative."""
-    x = 1e-2 * np.random.default_rng(seed).standard_normal(hs.n_dofs)
-    x[:hs.n_nodes] *= hs.X[0] / (1 + hs.X[0])
-    return x
-
-
-def total_energy(hs, x):
-    H, q = hs.bulk.fields(x)
-    bulk = np.sum((neohooke.strain_energy_density(H) - q * neohooke.volume_change(H)) * hs.bulk.dV)
-    return bulk + hs.surface_energy(x)
 
 
 def test_uniform_equibiaxial_stretch_has_the_law_energy(elastic_surface):
@@ -49,33 +33,12 @@ def test_uniform_equibiaxial_stretch_has_the_law_energy(elastic_surface):
     assert hs.surface_energy(x) == pytest.approx(np.pi * hs.domain_radius ** 2 * psi, rel=1e-10)
 
 
-def test_residual_is_energy_gradient(elastic_surface):
-    hs = elastic_surface
-    x = regular_state(hs, 0)
-    v = np.random.default_rng(1).standard_normal(hs.n_dofs)
-    h = 1e-6
-    fd = (total_energy(hs, x + h * v) - total_energy(hs, x - h * v)) / (2 * h)
-    assert hs.residual(x) @ v == pytest.approx(fd, rel=1e-8)
-
-
-def test_tangent_is_residual_derivative_and_symmetric(elastic_surface):
-    hs = elastic_surface
-    x = regular_state(hs, 0)
-    v = np.random.default_rng(2).standard_normal(hs.n_dofs)
-    K = hs.tangent(x)
-    errs = []
-    for h in (1e-5, 1e-6):  # the hoop terms near the axis are stiff: small h
-        fd = (hs.residual(x + h * v) - hs.residual(x - h * v)) / (2 * h)
-        errs.append(np.linalg.norm(fd - K @ v) / np.linalg.norm(K @ v))
-    assert errs[1] < 1e-5 and errs[1] < errs[0] / 50
-    assert abs(K - K.T).max() < 1e-10 * abs(K).max()
-
-
 def test_tension_through_the_law_path_is_the_area_path(small_halfspace):
     """psi = s lambda_s lambda_theta, run through the general stretch terms,
     gives the area terms of the paper's surface tension."""
     hs = small_halfspace
-    x = regular_state(hs, 3)
+    x = 1e-2 * np.random.default_rng(3).standard_normal(hs.n_dofs)
+    x[:hs.n_nodes] *= hs.X[0] / (1 + hs.X[0])
     g, H = hs.surface.law_terms(x, SurfaceLaw(hs.s), hs.n_dofs)
     assert np.allclose(g, hs.s * hs.surface.area_gradient(x, hs.n_dofs), rtol=1e-10, atol=1e-12)
     assert np.allclose(H, hs.s * hs.surface.local_hessians(x), rtol=1e-10, atol=1e-12)
