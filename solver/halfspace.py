@@ -112,7 +112,7 @@ class HalfSpace:
     def residual(self, x: np.ndarray) -> np.ndarray:
         R = self.bulk.residual(x)
         if not self.law.is_tension:
-            R += self.surface.law_terms(x, self.law, self.n_dofs)[0]
+            R += self.surface.law_gradient(x, self.law, self.n_dofs)
         elif self.s:
             R += self.s * self.surface.area_gradient(x, self.n_dofs)
         return R
@@ -121,7 +121,7 @@ class HalfSpace:
         """Entries of the surface term's tangent in the order of surface.pattern()."""
         if self.law.is_tension:
             return self.s * self.surface.local_hessians(x).ravel()
-        return self.surface.law_terms(x, self.law, self.n_dofs)[1].ravel()
+        return self.surface.law_hessians(x, self.law).ravel()
 
     def tangent(self, x: np.ndarray):
         vb = self.bulk.tangent_values(x)

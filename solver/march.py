@@ -399,7 +399,7 @@ def finish(hs: HalfSpace, s: float, options: SolverOptions, rec: dict, failure: 
         newton_iterations=arr["it"].astype(int), factorizations=arr["nf"].astype(int),
         n_dofs=hs.n_dofs,
         options=options.as_dict() | {"domain_radius": hs.domain_radius}
-        | ({"surface_elasticity": hs.surface_elasticity} if hs.surface_elasticity else {}),
+        | ({"surface_elasticity": dict(hs.surface_elasticity)} if hs.surface_elasticity else {}),
         wall_time=time.perf_counter() - t_start, failure=failure)
 
 

@@ -9,16 +9,16 @@ surface elasticity can be added on top (a strain-dependent surface stress):
 - ``areal_modulus`` L = Lambda/(mu R): the surface stress grows with the
   areal strain, Upsilon = s + L (J_s - 1), J_s = lambda_s lambda_theta
   (the Shuttleworth form measured on soft gels);
-- ``skin`` M = ell/R: a skin of thickness ell of the gel itself, counted
-  twice (an incompressible neo-Hookean membrane of modulus mu ell):
+- ``skin`` M = ell/R: a skin of thickness ell of the gel, on top of the
+  bulk (so the top layer carries 2 mu): an incompressible neo-Hookean
+  membrane of modulus mu ell,
   M/2 (lambda_s^2 + lambda_theta^2 + (lambda_s lambda_theta)^-2 - 3).
 
 Each has a length of its own (L R, ell) below which the surface resists
-stretching more than the bulk does.  That is the candidate regularisation
-of the contact line, where with constant s the free surface's stretch grows
-without limit (docs/past-equator-notes.md, 9.6).  The areal one cannot
-bound it: past the equator lambda_theta ~ 0.4 at the contact line, so J_s
-stays moderate while lambda_s ~ 4.  L = M = 0 is the paper's model.
+stretching more than the bulk does.  They were built as candidate
+regularisations of the contact line, where with constant s the free
+surface's stretch grows without limit; measured, they are not one
+(docs/past-equator-notes.md, 9.6 and 10.8).  L = M = 0 is the paper's model.
 """
 
 from __future__ import annotations
@@ -70,10 +70,10 @@ class SurfaceLaw:
     def second(self, ls: np.ndarray, lt: np.ndarray):
         """d2 psi / d lambda_s^2, d lambda_s d lambda_theta, d lambda_theta^2."""
         J = ls * lt
-        L = self.areal_modulus
-        up = self.s + L * (J - 1)
-        pss, ptt = L * lt ** 2, L * ls ** 2
-        pst = up + L * J
+        k = self.areal_modulus
+        up = self.s + k * (J - 1)
+        pss, ptt = k * lt ** 2, k * ls ** 2
+        pst = up + k * J
         if self.skin:
             M = self.skin
             pss = pss + M * (1 + 3 * ls ** -4 * lt ** -2)

@@ -39,9 +39,10 @@ def random_state(hs, scale=1e-2, seed=0):
     return x
 
 
-def test_residual_is_energy_gradient(any_halfspace):
+@pytest.mark.parametrize("scale", [1e-2, 0.2])  # small, and large strain (surface stretches 0.07 to ~800)
+def test_residual_is_energy_gradient(any_halfspace, scale):
     hs = any_halfspace
-    x = random_state(hs)
+    x = random_state(hs, scale)
     v = np.random.default_rng(1).standard_normal(hs.n_dofs)
     h = 1e-6
     fd = (total_energy(hs, x + h * v) - total_energy(hs, x - h * v)) / (2 * h)

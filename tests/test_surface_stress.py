@@ -33,13 +33,31 @@ def test_uniform_equibiaxial_stretch_has_the_law_energy(elastic_surface):
     assert hs.surface_energy(x) == pytest.approx(np.pi * hs.domain_radius ** 2 * psi, rel=1e-10)
 
 
+def test_cone_stretches_along_the_surface_only(elastic_surface):
+    """A cone z = -c (r0 - r) for r < r0, flat beyond (exact for P2 edges):
+    lambda_s = sqrt(1 + c^2), lambda_theta = 1 on the cone, so a law that
+    swapped its two stretches would fail here."""
+    hs = elastic_surface
+    c, n = 0.8, hs.n_nodes
+    nodes = hs.surface_nodes
+    vertices = nodes[nodes < hs.mesh.p.shape[1]]
+    r0 = hs.X[0, vertices][np.argmin(abs(hs.X[0, vertices] - 2.0))]
+    x = hs.reference_state()
+    x[n + nodes] = -c * np.clip(r0 - hs.X[0, nodes], 0, None)
+    lam, law = np.sqrt(1 + c ** 2), hs.law
+    psi = (hs.s * (lam - 1) + 0.5 * law.areal_modulus * (lam - 1) ** 2
+           + 0.5 * law.skin * (lam ** 2 + lam ** -2 - 2))
+    assert hs.surface_energy(x) == pytest.approx(np.pi * r0 ** 2 * psi, rel=1e-10)
+
+
 def test_tension_through_the_law_path_is_the_area_path(small_halfspace):
     """psi = s lambda_s lambda_theta, run through the general stretch terms,
     gives the area terms of the paper's surface tension."""
     hs = small_halfspace
     x = 1e-2 * np.random.default_rng(3).standard_normal(hs.n_dofs)
     x[:hs.n_nodes] *= hs.X[0] / (1 + hs.X[0])
-    g, H = hs.surface.law_terms(x, SurfaceLaw(hs.s), hs.n_dofs)
+    g = hs.surface.law_gradient(x, SurfaceLaw(hs.s), hs.n_dofs)
+    H = hs.surface.law_hessians(x, SurfaceLaw(hs.s))
     assert np.allclose(g, hs.s * hs.surface.area_gradient(x, hs.n_dofs), rtol=1e-10, atol=1e-12)
     assert np.allclose(H, hs.s * hs.surface.local_hessians(x), rtol=1e-10, atol=1e-12)
     e = SurfaceLaw(hs.s).energy(*hs.surface.strains(x))

@@ -1,7 +1,7 @@
 """Surface elasticity as a regularisation of the contact line (notes section 10.8).
 
     python surface_law_study.py --s 10 --q 1.06 1.03 \
-        --laws '{"areal_modulus": 0.1}' '{"skin": 0.03}' --out results/surface-law-s10.json
+        --laws '{"areal_modulus": 0.1}' '{"skin": 0.03}' --out results/surface-law/s10.json
 
 For each mesh q, runs the rolling march with the paper's surface tension and
 with each surface law (solver/surface_stress.py), and reports how far each
