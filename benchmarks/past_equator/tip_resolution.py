@@ -34,9 +34,10 @@ from contactst.solver.contact import BondedSet, polar_angle, sphere_centre
 from contactst.solver.equilibrium import LinearContext, solve_state
 
 
-def capture(s: float, mesh: MeshOptions):
+def capture(s: float, mesh: MeshOptions, surface_elasticity: dict | None = None):
     """The last equilibrium before every contact step of the default march
-    (its failing step included)."""
+    (its failing step included), with the paper's surface tension or a
+    surface law (solver/surface_stress.py)."""
     kept = {}
 
     def recorder(hs, saved, state, options, solve_kw, profile_nodes, step, reason):
@@ -51,7 +52,8 @@ def capture(s: float, mesh: MeshOptions):
         # failure); it refuses, so the march is the default one.
         r = run_march(s, 150, SolverOptions(mesh=mesh, growth="rolling",
                                             remesh=rm.RemeshOptions(edge_max=0.0, j_trigger=None,
-                                                                    max_tries=1)))
+                                                                    max_tries=1)),
+                      surface_elasticity=surface_elasticity)
     finally:
         rolling._remeshed = real
     return r, kept

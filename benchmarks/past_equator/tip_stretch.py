@@ -21,34 +21,9 @@ import json
 
 import numpy as np
 
-from contactst.solver import MeshOptions, SolverOptions, run_march
-from contactst.solver import remesh as rm
-from contactst.solver import rolling
+from contactst.solver import MeshOptions
 from contactst.solver.contact import polar_angle, sphere_centre
-from tip_resolution import surface_stretch
-
-
-def last_states(s: float, q: float, law: dict):
-    """The march, and the last equilibrium before each of its contact steps."""
-    kept = {}
-
-    def recorder(hs, saved, state, options, solve_kw, profile_nodes, step, reason):
-        kept[step] = dict(hs=hs, x=state.x.copy(), delta=state.delta,
-                          saved=(saved[0].copy(), saved[1].copy()))
-        raise rolling.ConvergenceError("recorded")
-
-    real = rolling._remeshed
-    rolling._remeshed = recorder
-    try:
-        # edge_max = 0: the recorder sees every state and refuses to remesh,
-        # so the march is the default one
-        r = run_march(s, 150.0, SolverOptions(mesh=MeshOptions(q=q, r_fine=3.5), growth="rolling",
-                                              remesh=rm.RemeshOptions(edge_max=0.0, j_trigger=None,
-                                                                      max_tries=1)),
-                      surface_elasticity=law)
-    finally:
-        rolling._remeshed = real
-    return r, kept
+from tip_resolution import capture, surface_stretch
 
 
 def describe(k: dict, n_edges: int = 5) -> dict:
@@ -80,7 +55,7 @@ def main():
     ap.add_argument("--last", type=int, default=4)
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
-    r, kept = last_states(args.s, args.q, args.law)
+    r, kept = capture(args.s, MeshOptions(q=args.q, r_fine=3.5), args.law)
     rows = [describe(kept[step]) for step in sorted(kept)[-args.last:]]
     for row in rows:
         print(f"phi {row['phi_deg']:6.1f}  min J {row['min_nodal_J']:6.3f} at {row['worst_cell_distance']:.3f} R"
