@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .contact import sphere_centre
 from .halfspace import HalfSpace
 
 
@@ -594,3 +595,21 @@ def map_nodes(X_old: np.ndarray, X_new: np.ndarray, nodes_old: np.ndarray,
     if gone.any() and not allow_gone:
         raise ValueError("a node to be kept is gone from the remeshed mesh")
     return np.where(gone, -1, idx).astype(int)
+
+
+def carried_bonds(hs_old: HalfSpace, hs_new: HalfSpace, x_new: np.ndarray, saved, delta: float):
+    """The bonded set `saved` (nodes, offsets) of hs_old on the remeshed hs_new:
+    the nodes that survive keep their offsets; the new surface nodes on bonded
+    edges (split by the remesh) are bonded where they are in the transferred
+    state x_new; the contact line stays last.  Returns (nodes, offsets, the
+    number of nodes added); ValueError if the contact-line node is gone."""
+    kept = map_nodes(hs_old.X, hs_new.X, saved[0], allow_gone=True)
+    if kept[-1] < 0:
+        raise ValueError("the contact line node is gone")
+    off_kept = saved[1][kept >= 0]
+    kept = kept[kept >= 0]  # the mid-side nodes of split bonded edges are gone
+    sn = hs_new.surface_nodes
+    added = np.setdiff1d(sn[hs_new.X[0, sn] < hs_new.X[0, kept[-1]]], kept)
+    off = hs_new.positions(x_new, added) - sphere_centre(delta)
+    return (np.concatenate([kept[:-1], added, kept[-1:]]),
+            np.vstack([off_kept[:-1], off, off_kept[-1:]]), int(added.size))

@@ -219,7 +219,7 @@ def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_
     """Current-configuration remesh of the tip (solver/remesh.py) at the last
     equilibrium (bonded set `saved`), the state transferred and re-solved at
     zero load.  Returns what _refined does."""
-    from .remesh import map_nodes, remesh_tip, tip_min_nodal_jacobian
+    from .remesh import carried_bonds, map_nodes, remesh_tip, tip_min_nodal_jacobian
     from .remesh import transfer as pull_back
     ro = options.remesh
     try:
@@ -227,20 +227,8 @@ def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_
         new = hs.on_mesh(arrays)
         x = pull_back(hs, state.x, new, patch)
         bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
-        kept = map_nodes(hs.X, new.X, saved[0], allow_gone=True)
-        if kept[-1] < 0:
-            raise ValueError("the contact line node is gone")
-        off_kept = saved[1][kept >= 0]
-        kept = kept[kept >= 0]  # the mid-side nodes of split bonded edges are gone
-        # New surface nodes on split bonded edges: bonded where they are
-        # (their offsets from the transferred state); the contact line stays last.
-        r_cl = new.X[0, kept[-1]]
-        sn = new.surface_nodes
-        added = np.setdiff1d(sn[new.X[0, sn] < r_cl], kept)
-        off = new.positions(x, added) - sphere_centre(state.delta)
-        bonds.bond(np.concatenate([kept[:-1], added, kept[-1:]]),
-                   np.vstack([off_kept[:-1], off, off_kept[-1:]]))
-        entry_bonded = int(added.size)
+        nodes_b, offsets_b, entry_bonded = carried_bonds(hs, new, x, saved, state.delta)
+        bonds.bond(nodes_b, offsets_b)
         profile_nodes = map_nodes(hs.X, new.X, profile_nodes, among=new.surface_nodes)
     except ValueError as err:
         raise ConvergenceError(f"remesh: {err}") from err

@@ -78,14 +78,8 @@ def on_remeshed_tip(k: dict, ro: rm.RemeshOptions):
     arrays, patch, log = rm.remesh_tip(hs, x, saved[0], ro)
     new = hs.on_mesh(arrays)
     xn = rm.transfer(hs, x, new, patch)
-    kept = rm.map_nodes(hs.X, new.X, saved[0], allow_gone=True)
-    off_k = saved[1][kept >= 0]
-    kept = kept[kept >= 0]
-    sn = new.surface_nodes
-    added = np.setdiff1d(sn[new.X[0, sn] < new.X[0, kept[-1]]], kept)
-    off = new.positions(xn, added) - sphere_centre(delta)
-    return (new, xn, np.concatenate([kept[:-1], added, kept[-1:]]),
-            np.vstack([off_k[:-1], off, off_k[-1:]]), log)
+    nodes, offsets, _ = rm.carried_bonds(hs, new, xn, saved, delta)
+    return new, xn, nodes, offsets, log
 
 
 def resolve(k: dict, ro: rm.RemeshOptions) -> dict:
