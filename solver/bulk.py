@@ -118,13 +118,19 @@ class Bulk:
         g = lambda u, i: np.einsum("ae,aeq->eq", u, d[:, i])
         return (1 + g(ur, 0)) * (1 + g(uz, 1)) - g(ur, 1) * g(uz, 0)
 
-    def min_nodal_jacobian(self, x: np.ndarray) -> float:
-        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r."""
+    def nodal_volume_ratio(self, x: np.ndarray) -> np.ndarray:
+        """J = det(in-plane) x_r / X_r (E, 6) at the P2 nodes of every cell
+        (the hoop factor taken as 1 on the axis, where X_r = 0)."""
         Jp = self.nodal_jacobian(x)
         X_r = self.node_coords[0, self._nodes_dofs].T           # (E, 6)
         u_r = x[self._nodes_dofs].T
         off = X_r > 0
-        return float(np.min(Jp[off] * (1 + u_r[off] / X_r[off])))
+        return Jp * np.where(off, 1 + u_r / np.where(off, X_r, 1.0), 1.0)
+
+    def min_nodal_jacobian(self, x: np.ndarray) -> float:
+        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r."""
+        J = self.nodal_volume_ratio(x)  # builds the nodal basis on first use
+        return float(np.min(J[self.node_coords[0, self._nodes_dofs].T > 0]))
 
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)

@@ -572,11 +572,7 @@ def tip_min_nodal_jacobian(hs: HalfSpace, x: np.ndarray, centre: np.ndarray,
     nv = hs.mesh.p.shape[1]
     pos = hs.positions(x, np.arange(nv))
     cells = np.hypot(*(pos - centre).T)[t].min(axis=0) < radius
-    Jp = hs.bulk.nodal_jacobian(x)                              # (E, 6)
-    ed = hs.bulk._nodes_dofs
-    X_r = hs.bulk.node_coords[0, ed].T
-    hoop = np.where(X_r > 0, 1 + x[ed].T / np.where(X_r > 0, X_r, 1.0), 1.0)
-    return float(np.min((Jp * hoop)[cells]))
+    return float(np.min(hs.bulk.nodal_volume_ratio(x)[cells]))
 
 
 def map_nodes(X_old: np.ndarray, X_new: np.ndarray, nodes_old: np.ndarray,

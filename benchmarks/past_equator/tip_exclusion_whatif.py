@@ -45,11 +45,9 @@ def _tip_cells(self):
 
 
 def _min_nodal_excluding(self, x):
-    Jp = self.nodal_jacobian(x)
-    ed = self._nodes_dofs
-    X_r = self.node_coords[0, ed].T
-    u_r = x[ed].T
-    J = np.where(X_r > 0, Jp * (1 + u_r / np.where(X_r > 0, X_r, 1.0)), np.inf)
+    # the axis nodes do not count, as in Bulk.min_nodal_jacobian
+    J = self.nodal_volume_ratio(x)
+    J = np.where(self.node_coords[0, self._nodes_dofs].T > 0, J, np.inf)
     if EXCLUDE:
         J = J[~_tip_cells(self)]
     return float(np.min(J))

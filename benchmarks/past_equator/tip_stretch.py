@@ -30,10 +30,7 @@ def describe(k: dict, n_edges: int = 5) -> dict:
     hs, x = k["hs"], k["x"]
     cl = k["saved"][0][-1]
     xc = sphere_centre(k["delta"]) + k["saved"][1][-1]
-    Jp = hs.bulk.nodal_jacobian(x)
-    ed = hs.bulk._nodes_dofs
-    X_r = hs.bulk.node_coords[0, ed].T
-    J = Jp * np.where(X_r > 0, 1 + x[ed].T / np.where(X_r > 0, X_r, 1.0), 1.0)
+    J = hs.bulk.nodal_volume_ratio(x)
     cell = int(np.unravel_index(np.argmin(J), J.shape)[0])
     centre = hs.positions(x, hs.mesh.t[:, cell]).mean(axis=0)
     i = int(np.nonzero(hs.surface.edge_nodes[:, 0] == cl)[0][0])
