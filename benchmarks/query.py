@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from contactst.query.answer import answer
-from contactst.query.cache import load_interpolant
-from contactst.query.table import shipped_table
+from contactst._query.answer import answer
+from contactst._query.cache import load_interpolant
+from contactst._query.table import shipped_table
 
 
 def main() -> None:

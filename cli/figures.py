@@ -18,7 +18,7 @@ def figures(
     the closed-form theories overlaid, and, for a table whose marches pass
     phi = 95 deg, d/R, W/sigma and Gamma through the equator (needs pip install
     'contactst[plot]')."""
-    from contactst.query.table import shipped_table
+    from contactst._query.table import shipped_table
 
     try:
         from contactst.figures.paper import make_all

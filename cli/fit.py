@@ -17,7 +17,7 @@ E_MIN_PLAUSIBLE = 10.0  # Pa: softer than any gel; a modulus given in kPa, most 
 @app.command()
 def fit(
     data: Path = typer.Argument(..., help="CSV of beads: header R, d and/or a; optional d_err, "
-                                          "a_err, gel, E or mu (docs: contactst.fit.data)."),
+                                          "a_err, gel, E or mu (docs: contactst._fit.data)."),
     E: float = typer.Option(None, "--youngs-modulus", "-E",
                             help="Young's modulus E of the gel, Pa (incompressible: mu = E/3). "
                                  "Or an E column in the file."),
@@ -51,10 +51,10 @@ def fit(
     table's reach named and left out.  W and sigma are printed in mN/m.
     Exit status: 0 fitted; 1 too few beads inside the table's reach (for
     some gel: the others are still fitted and printed); 2 bad input."""
-    from contactst.fit.core import BadData, FitError, Surface, fit_gels, fitted_curves
-    from contactst.fit.data import read_beads
-    from contactst.query.cache import load_interpolant
-    from contactst.query.table import shipped_table
+    from contactst._fit.core import BadData, FitError, Surface, fit_gels, fitted_curves
+    from contactst._fit.data import read_beads
+    from contactst._query.cache import load_interpolant
+    from contactst._query.table import shipped_table
 
     table_path = table if table is not None else shipped_table()
     try:
@@ -142,7 +142,7 @@ def _mN(v):
 
 
 def _human(results, table_path, data, units) -> str:
-    from contactst.fit.data import LENGTH_UNITS
+    from contactst._fit.data import LENGTH_UNITS
 
     scale = LENGTH_UNITS[units]
     lu = "um" if units == "um" else units

@@ -52,9 +52,9 @@ def query(
     s = sigma/(mu R) and W/(mu R).  Exit status: 0 answered; 1 outside the
     table (the message names the limit and the nearest valid value) or, in
     batch mode, some rows failed; 2 bad input."""
-    from contactst.query.answer import FIELDS, answer, check_value
-    from contactst.query.cache import load_interpolant
-    from contactst.query.table import shipped_table
+    from contactst._query.answer import FIELDS, answer, check_value
+    from contactst._query.cache import load_interpolant
+    from contactst._query.table import shipped_table
 
     table_path = table if table is not None else shipped_table()
     try:
@@ -76,7 +76,7 @@ def query(
         res = answer(*(values[k] for k in FIELDS), interp, extrapolate=extrapolate)
         row = {k: v[0] for k, v in _columns(res).items()}
         if theory and row["W_over_muR"] is not None:
-            from contactst.query.theories import closed_forms
+            from contactst._query.theories import closed_forms
 
             row["theory"] = {name: {"d_over_R": d, "a_over_R": a}
                              for name, (d, a) in closed_forms(row["W_over_muR"], row["s"]).items()}
@@ -140,7 +140,7 @@ def _read_batch(source: str):
 
     import numpy as np
 
-    from contactst.query.answer import check_column, check_value
+    from contactst._query.answer import check_column, check_value
 
     try:
         fh = sys.stdin if source == "-" else open(source, newline="")

@@ -53,9 +53,9 @@ def sweep(
     Exit status: 0 when every grid point reached its reach, 1 when some stopped
     early or failed (the file records why), 2 for bad input, 130 when
     interrupted (the file keeps every finished point; run again to resume)."""
-    from contactst.sweep import StoreError, parse_s_values, read_status, run_sweep
-    from contactst.sweep import grid as sweep_grid
-    from contactst.sweep.progress import SweepProgress, describe
+    from contactst._sweep import StoreError, parse_s_values, read_status, run_sweep
+    from contactst._sweep import grid as sweep_grid
+    from contactst._sweep.progress import SweepProgress, describe
 
     try:
         spec = sweep_grid.preset(preset)
@@ -115,7 +115,7 @@ def export(
     a/R, d/R, W/(mu R), W/sigma, Gamma, ...; all dimensionless)."""
     import sys
 
-    from contactst.sweep.export import export_csv
+    from contactst._sweep.export import export_csv
 
     try:
         if output is None:

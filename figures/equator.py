@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from contactst.query.table import stored_marches
+from contactst._query.table import stored_marches
 from contactst.theory import style_depth
 
 

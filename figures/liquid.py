@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from contactst.query.table import stored_marches
+from contactst._query.table import stored_marches
 from contactst.theory import liquid_depth
 
 

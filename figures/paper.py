@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from contactst.query.cache import load_interpolant
-from contactst.query.table import stored_marches
+from contactst._query.cache import load_interpolant
+from contactst._query.table import stored_marches
 from contactst.theory import (jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius,
                               style_contact_radius, style_depth)
 
@@ -138,7 +138,7 @@ def regime_map(table: Path):
     """Contours of d/R and a/R over (W/(mu R), W/sigma) from the query
     surface, and the regime bounds (surface tension's share of the adhesion
     energy, 10% and 90%)."""
-    from contactst.query.interpolant import REGIME_BOUNDS, surface_share
+    from contactst._query.interpolant import REGIME_BOUNDS, surface_share
 
     plt = _plt()
     interp = load_interpolant(table)

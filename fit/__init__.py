@@ -1,3 +1,3 @@
-"""contactst.fit: work of adhesion W and surface tension sigma from measured
+"""contactst._fit: work of adhesion W and surface tension sigma from measured
 beads (radius R, depth d and/or contact radius a), by least squares on the
-FE surface of contactst.query, as the paper did for Style et al.'s data."""
+FE surface of contactst._query, as the paper did for Style et al.'s data."""

@@ -48,7 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contactst.query.interpolant import INSIDE
+from contactst._query.interpolant import INSIDE
 
 from .data import Beads
 from .intervals import DIFF_STEP, identifiability, jacobian, profile_set

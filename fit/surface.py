@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from contactst.query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL,
+from contactst._query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL,
                                          Interpolant, contact_line_angle, v_limits, v_of)
 from contactst.theory import style_depth
 

@@ -17,7 +17,7 @@ def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 
                     seed: int | None = 0, gel: str = "", rng=None):
     """(beads inside the reach, radii left out).  SI units: W, sigma N/m,
     E Pa (mu = E/3), R m."""
-    from contactst.query.answer import answer
+    from contactst._query.answer import answer
 
     R = np.asarray(R, float)
     mu = E / 3.0

@@ -62,7 +62,7 @@ def stored_marches(path: Path, groups=("marches",), names=None) -> list[dict]:
         for group in groups:
             # groups in grid order: their names start with the grid index (as
             # sweep.grid.label_index reads them; not imported, because
-            # contactst.sweep pulls in the solver)
+            # contactst._sweep pulls in the solver)
             for _, g in sorted(f.get(group, {}).items(),
                                key=lambda kv: int(kv[0].split("_", 1)[0])):
                 if "G" not in g:

@@ -1,6 +1,6 @@
-"""contactst.sweep: the solver fanned out over a grid of s = sigma/(mu R).
+"""contactst._sweep: the solver fanned out over a grid of s = sigma/(mu R).
 
-    from contactst.sweep import preset, run_sweep
+    from contactst._sweep import preset, run_sweep
     summary = run_sweep(preset("quick"), "quick.h5", jobs=2)
 
 The grid and presets are in ``grid``, the HDF5 layout in ``store`` (its

@@ -4,8 +4,8 @@ on the query surface behind them (theory as the oracle)."""
 import numpy as np
 import pytest
 
-from contactst.query.cache import load_interpolant
-from contactst.query.table import shipped_table
+from contactst._query.cache import load_interpolant
+from contactst._query.table import shipped_table
 from contactst.theory import jkr_depth_from_w
 
 

@@ -2,7 +2,7 @@
 intervals and identifiability, the table's reach, and bad input.
 
 Oracles: the known (W, sigma) the synthetic beads were generated with
-(from the FE surface itself, contactst.query, plus 3% multiplicative
+(from the FE surface itself, contactst._query, plus 3% multiplicative
 Gaussian noise on d and a, fixed seeds), never the fit's own output.  The
 beads are the Style-like set of the issue: ten radii log-spaced from 3 to
 30 um, (W, sigma) = (60, 40) mN/m, E = 3, 85, 250, 500 kPa.  Only the beads
@@ -22,12 +22,12 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst.fit.core import (MIN_BEADS, BadData, Surface, fit_beads, fit_gels,
+from contactst._fit.core import (MIN_BEADS, BadData, Surface, fit_beads, fit_gels,
                                 fitted_curves)
-from contactst.fit.data import Beads, read_beads
-from contactst.fit.synthetic import synthetic_beads
-from contactst.query.interpolant import INSIDE, Interpolant, build_grid
-from contactst.query.table import read_marches, shipped_table
+from contactst._fit.data import Beads, read_beads
+from contactst._fit.synthetic import synthetic_beads
+from contactst._query.interpolant import INSIDE, Interpolant, build_grid
+from contactst._query.table import read_marches, shipped_table
 
 runner = CliRunner()
 W_TRUE, SIGMA_TRUE = 0.060, 0.040            # N/m

@@ -15,7 +15,7 @@ import pytest
 from scipy.interpolate import PchipInterpolator
 
 from contactst.figures.liquid import liquid_extrapolation
-from contactst.query.table import shipped_table
+from contactst._query.table import shipped_table
 from contactst.solver import MeshOptions, SolverOptions, run_march
 from contactst.theory import liquid_contact_radius, liquid_depth
 

@@ -11,9 +11,9 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst.query.answer import answer
-from contactst.query.cache import load_interpolant
-from contactst.sweep import grid as sweep_grid
+from contactst._query.answer import answer
+from contactst._query.cache import load_interpolant
+from contactst._sweep import grid as sweep_grid
 from contactst.theory import liquid_contact_radius
 
 

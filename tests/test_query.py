@@ -16,10 +16,10 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst.query.answer import answer
-from contactst.query.cache import load_interpolant
-from contactst.query.interpolant import INSIDE, Interpolant, build_grid
-from contactst.query.table import read_marches, shipped_table
+from contactst._query.answer import answer
+from contactst._query.cache import load_interpolant
+from contactst._query.interpolant import INSIDE, Interpolant, build_grid
+from contactst._query.table import read_marches, shipped_table
 from contactst.solver.march import AUTO_ROLLING_FROM_S
 from contactst.theory import jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius
 
@@ -248,7 +248,7 @@ def test_batch_header_must_name_the_inputs():
 
 
 def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypatch):
-    from contactst.query import cache
+    from contactst._query import cache
 
     monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "c"))
     first = load_interpolant(table)

@@ -22,8 +22,8 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst.sweep import StoreError, parse_s_values, preset, run_sweep, with_overrides
-from contactst.sweep.grid import SweepSpec
+from contactst._sweep import StoreError, parse_s_values, preset, run_sweep, with_overrides
+from contactst._sweep.grid import SweepSpec
 
 TINY_S = (0.0, 0.316227766016838, 1.0, 2.0)  # one s that %g would round
 HOLDOUT_S = (0.7,)
@@ -361,7 +361,7 @@ def test_overwrite_never_wipes_a_file_of_the_same_sweep(reference, tmp_path):
 
 
 def test_a_second_sweep_on_the_same_file_is_refused(tmp_path):
-    from contactst.sweep.store import SweepLock
+    from contactst._sweep.store import SweepLock
 
     path = tmp_path / "busy.h5"
     with SweepLock(path):

@@ -6,7 +6,7 @@ surface with known W and sigma plus 3% noise.
 Three gels (E = 85, 250, 500 kPa), ten glass beads each, R log-spaced from
 3 to 30 um, W = 60 mN/m, sigma = 40 mN/m on every gel (the values of the
 issue; Xu et al. fitted 52-64 and 32-43 mN/m to Style et al.'s data).  d
-and a are the shipped table's answers (contactst.query) times (1 + 0.03
+and a are the shipped table's answers (contactst._query) times (1 + 0.03
 eps), eps standard normal from numpy's default_rng(SEED), drawn gel by gel
 (all d, then all a).  --soft adds Style et al.'s softest gel, E = 3 kPa,
 with the beads the table answers (all 10: their contact lines sit at 84 to
@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from contactst.fit.synthetic import synthetic_beads
-from contactst.query.cache import load_interpolant
-from contactst.query.table import shipped_table
+from contactst._fit.synthetic import synthetic_beads
+from contactst._query.cache import load_interpolant
+from contactst._query.table import shipped_table
 
 W, SIGMA, NOISE, SEED = 0.060, 0.040, 0.03, 2014
 GELS = {"A": 85e3, "B": 250e3, "C": 500e3}
