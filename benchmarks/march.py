@@ -93,9 +93,9 @@ def main() -> None:
     # optimisation) can be checked against this one.
     report["results"] = {
         "a_over_R": result.a_over_R.tolist(), "d_over_R": result.d_over_R.tolist(),
-        "G": result.G.tolist(), "gamma_energy": result.gamma_energy.tolist(),
+        "G": result.G.tolist(), "Gamma": result.Gamma.tolist(),
         # null where the energy check skipped the size (NaN is not JSON)
-        "gamma_work": [float(g) if np.isfinite(g) else None for g in result.gamma_work],
+        "Gamma_work": [float(g) if np.isfinite(g) else None for g in result.Gamma_work],
     }
     buf = io.StringIO()
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)

@@ -37,8 +37,8 @@ def report(result, a_points):
            "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
            "a_max": float(result.a_over_R.max()), "wall_s": round(result.wall_time, 1),
            "failure": result.failure,
-           "energy_balance_max": float(np.nanmax(np.abs(result.gamma_work[past_seed] /
-                                                        result.gamma_energy[past_seed] - 1)))}
+           "energy_balance_max": float(np.nanmax(np.abs(result.Gamma_work[past_seed] /
+                                                        result.Gamma[past_seed] - 1)))}
     rows = []
     for a in a_points:
         if not result.a_over_R[past_seed].min() <= a <= result.a_over_R.max():

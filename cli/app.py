@@ -1,4 +1,4 @@
-"""The typer application every command registers on."""
+"""The typer application every command registers on, and the command line's choices."""
 
 from __future__ import annotations
 
@@ -14,6 +14,27 @@ class Growth(str, Enum):
     loading = "loading"
     rolling = "rolling"
     auto = "auto"
+
+
+class Preset(str, Enum):
+    """The named sweep grids (sweep.grid.preset)."""
+
+    quick = "quick"
+    published = "published"
+
+
+class Backend(str, Enum):
+    """Where a sweep's marches run."""
+
+    loky = "loky"
+    dask = "dask"
+
+
+class StateFormat(str, Enum):
+    """File format of the deformed meshes (`solve --save-states`)."""
+
+    vtu = "vtu"
+    xdmf = "xdmf"
 
 
 app = typer.Typer(

@@ -2,69 +2,71 @@
 
 from __future__ import annotations
 
-import sys
 import json
 import math
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
 
 import typer
 
-from .app import Growth, app
+from .app import Growth, StateFormat, app
 
 
 @app.command()
 def solve(
-    s: float = typer.Option(..., "--s", help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000."),
-    phi_max: float = typer.Option(90.0, "--phi-max",
-                                  help="Largest contact-line polar angle on the sphere, degrees "
-                                       "(90 = contact line at the equator, a/R = 1; past 90 "
-                                       "needs --growth rolling or auto)."),
-    q: float = typer.Option(None, "--mesh-ratio",
-                            help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
-                                 "the contact edge); default: the converged default."),
-    growth: Growth = typer.Option(Growth.loading, "--growth",
-                               help="How the contact grows: 'loading' (the paper's: push, then "
-                                    "unload at each size; stops at the equator) or 'rolling' "
-                                    "(at zero load; phi up to 170 deg allowed, the march stops "
-                                    "where a cell at the contact line would invert) or 'auto' "
-                                    "(rolling from s = 2 up, loading below)."),
-    areal_modulus: float = typer.Option(0.0, "--areal-modulus",
-                                        help="Surface elasticity Lambda/(mu R), dimensionless: the "
-                                             "surface stress is sigma + Lambda (J_s - 1), J_s the "
-                                             "surface's areal stretch (default 0: the paper's "
-                                             "constant surface tension)."),
-    skin: float = typer.Option(0.0, "--skin",
-                               help="A neo-Hookean skin of the gel of thickness ell/R, dimensionless "
-                                    "(default 0).  Surface elasticity is an extension beyond the "
-                                    "paper: the sweep and the query do not carry it."),
-    stride: int = typer.Option(1, "--stride", min=1, help="Print every STRIDE-th contact size."),
-    as_json: bool = typer.Option(False, "--json", help="One JSON object per contact size, one per line."),
-    quiet: bool = typer.Option(False, "--quiet", help="No progress line on stderr."),
+    s: Annotated[float, typer.Option("--s", "-s",
+                                     help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000.")],
+    phi_max: Annotated[float, typer.Option(
+        "--phi-max", help="Largest contact-line polar angle on the sphere, degrees "
+                          "(90 = contact line at the equator, a/R = 1; past 90 needs "
+                          "--growth rolling or auto).")] = 90.0,
+    q: Annotated[Optional[float], typer.Option(
+        "--mesh-ratio", help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
+                             "the contact edge); default: the converged 1.06.")] = None,
+    growth: Annotated[Growth, typer.Option(
+        "--growth", help="How the contact grows: 'loading' (the paper's: push, then unload "
+                         "at each size; stops at the equator), 'rolling' (at zero load; "
+                         "phi up to 170 deg allowed, the march stops where a cell at the "
+                         "contact line would fold) or 'auto' (rolling from s = 2 up, "
+                         "loading below).")] = Growth.loading,
+    save_states: Annotated[Optional[Path], typer.Option(
+        "--save-states", help="Write the deformed mesh of every contact size into this "
+                              "directory (displacement, pressure, J, surface stretch; "
+                              "ParaView: open states.pvd).")] = None,
+    state_format: Annotated[StateFormat, typer.Option(
+        "--state-format", help="File format of --save-states.")] = StateFormat.vtu,
+    stride: Annotated[int, typer.Option("--stride", min=1,
+                                        help="Print every STRIDE-th contact size.")] = 1,
+    as_json: Annotated[bool, typer.Option(
+        "--json", help="One JSON object per contact size, one per line.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress line on stderr.")] = False,
 ) -> None:
-    """Run the march for one s and print the equilibrium triads."""
-    from contactst.solver import MeshOptions, SolverOptions, rows, run_march
+    """Run the march for one s and print the equilibrium triads.
+
+    Exit status: 0 when the march reached --phi-max, 1 when it stopped early
+    (the sizes it reached are printed, and why it stopped), 2 for bad input."""
+    import contactst
     from contactst.solver.equilibrium import ConvergenceError
 
     if not math.isfinite(s) or s < 0:
         raise typer.BadParameter(f"s must be a finite number >= 0, got {s}", param_hint="--s")
-    opts = SolverOptions(growth=growth.value) if q is None else \
-        SolverOptions(mesh=MeshOptions(q=q), growth=growth.value)
-    surface = {k: v for k, v in (("areal_modulus", areal_modulus), ("skin", skin)) if v}
     progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
-        result = run_march(s, phi_max, opts, progress=progress, surface_elasticity=surface)
-    except (ValueError, ConvergenceError) as err:
+        result = contactst.solve(s, phi_max, growth=growth.value, mesh_ratio=q,
+                                 save_states=save_states, state_format=state_format.value,
+                                 progress=progress)
+    except (ValueError, ConvergenceError, OSError) as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
     if progress is not None:
         sys.stderr.write("\n")
-    table = rows(result)[::stride]
+    table = result.rows()[::stride]
     if as_json:
         for row in table:
             typer.echo(json.dumps(row))
     else:
-        law = "".join(f"; {name} = {v:g}" for name, v in (("Lambda/(mu R)", areal_modulus),
-                                                             ("skin ell/R", skin)) if v)
-        typer.echo(f"# s = sigma/(mu R) = {s:g}{law}; {result.n_dofs} unknowns; "
+        typer.echo(f"# s = sigma/(mu R) = {s:g}; {result.n_dofs} unknowns; "
                    f"{result.wall_time:.1f} s wall. All columns dimensionless: "
                    "a/R, d/R, W/(mu R), W/sigma, Gamma/(mu R^3).")
         typer.echo(f"{'phi[deg]':>9} {'a/R':>9} {'d/R':>10} {'W/muR':>11} {'W/sigma':>10} "
@@ -74,6 +76,9 @@ def solve(
             typer.echo(f"{r['phi_deg']:9.3f} {r['a_over_R']:9.5f} {r['d_over_R']:10.4e} "
                        f"{r['W_over_muR']:11.5e} {ws:>10} {r['Gamma']:11.4e} "
                        f"{r['newton_iterations']:6d}")
+    if save_states is not None:
+        typer.echo(f"# deformed meshes of {result.phi.size} contact sizes in {save_states}/ "
+                   "(ParaView: states.pvd)", err=True)
     if result.failure:
         typer.echo(f"march stopped early: {result.failure}", err=True)
         raise typer.Exit(1)

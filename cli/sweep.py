@@ -3,82 +3,85 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated, Optional
 
 import typer
 
-from .app import Growth, app
+from .app import Backend, Growth, Preset, app
 
 
 @app.command()
 def sweep(
-    output: Path = typer.Option(Path("sweep.h5"), "--output", "-o",
-                                help="The sweep file (HDF5). An existing file of the same sweep "
-                                     "is resumed: only missing grid points are computed."),
-    preset: str = typer.Option("published", "--preset",
-                               help="Grid and mesh: 'quick' (5 s values, coarse mesh, a/R <= 0.5, "
-                                    "~10 s on 2 cores) or 'published' (the shipped table's grid, "
-                                    "converged mesh)."),
-    s_values: list[str] = typer.Option(None, "--s",
-                                       help="s = sigma/(mu R) values instead of the preset's: "
-                                            "numbers, comma lists '0,0.1,1', log ranges "
-                                            "'log:0.01:100:9'; repeatable."),
-    holdout: list[str] = typer.Option(None, "--holdout-s",
-                                      help="s values of held-out marches (stored under /holdout, "
-                                           "on a mesh shifted by half a ring) to test the query "
-                                           "with; same forms as --s."),
-    a_max: float = typer.Option(None, "--a-max",
-                                help="Largest contact radius a/R of every march, <= 1 "
-                                     "(1 = contact line at the equator)."),
-    phi_max: float = typer.Option(None, "--phi-max",
-                                  help="Largest contact-line polar angle, degrees, instead of "
-                                       "--a-max; past 90 (the equator) needs --growth rolling."),
-    growth: Growth = typer.Option(None, "--growth",
-                               help="'loading' (the paper's procedure, the default), "
-                                    "'rolling' (contact grown at zero load) or 'auto' "
-                                    "(rolling from s = 5 up)."),
-    q: float = typer.Option(None, "--mesh-ratio", help="Ring ratio q of the graded mesh "
-                                                       "(about ln(a_max/a_seed)/ln q contact sizes)."),
-    jobs: int = typer.Option(-1, "--jobs", "-j", help="Worker processes (-1: all cores)."),
-    backend: str = typer.Option("loky", "--backend",
-                                help="'loky' (worker processes here) or 'dask' (an existing "
-                                     "Dask cluster; needs --scheduler and contactst[dask])."),
-    scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address, tcp://host:8786."),
-    overwrite: bool = typer.Option(False, "--overwrite",
-                                   help="Replace an existing sweep file of a different sweep "
-                                        "(a file of the same sweep is resumed, never wiped)."),
-    quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no per-march lines."),
+    output: Annotated[Path, typer.Option(
+        "--output", "-o", help="The sweep file (HDF5). An existing file of the same sweep "
+                               "is resumed: only missing grid points are computed.")
+    ] = Path("sweep.h5"),
+    preset: Annotated[Preset, typer.Option(
+        "--preset", help="Grid and mesh: 'quick' (5 s values, coarse mesh, a/R <= 0.5, "
+                         "~10 s on 2 cores) or 'published' (the shipped table's grid, "
+                         "converged mesh).")] = Preset.published,
+    s_values: Annotated[Optional[list[str]], typer.Option(
+        "--s", "-s", help="s = sigma/(mu R) values instead of the preset's: numbers, comma "
+                          "lists '0,0.1,1', log ranges 'log:0.01:100:9'; repeatable.")] = None,
+    holdout: Annotated[Optional[list[str]], typer.Option(
+        "--holdout-s", help="s values of held-out marches (stored under /holdout, on a mesh "
+                            "shifted by half a ring) to test the query with; same forms as "
+                            "--s.")] = None,
+    a_max: Annotated[Optional[float], typer.Option(
+        "--a-max", help="Largest contact radius a/R of every march, <= 1 (1 = contact line "
+                        "at the equator).")] = None,
+    phi_max: Annotated[Optional[float], typer.Option(
+        "--phi-max", help="Largest contact-line polar angle, degrees, instead of --a-max; "
+                          "past 90 (the equator) needs --growth rolling or auto.")] = None,
+    growth: Annotated[Optional[Growth], typer.Option(
+        "--growth", help="'loading' (the paper's procedure), 'rolling' (contact grown at "
+                         "zero load) or 'auto' (rolling from s = 2 up); default: the "
+                         "preset's.")] = None,
+    q: Annotated[Optional[float], typer.Option(
+        "--mesh-ratio", help="Ring ratio q of the graded mesh (about ln(a_max/a_seed)/ln q "
+                             "contact sizes).")] = None,
+    jobs: Annotated[int, typer.Option("--jobs", "-j",
+                                      help="Worker processes (-1: all cores).")] = -1,
+    backend: Annotated[Backend, typer.Option(
+        "--backend", help="'loky' (worker processes here) or 'dask' (an existing Dask "
+                          "cluster; needs --scheduler and contactst[dask]).")] = Backend.loky,
+    scheduler: Annotated[Optional[str], typer.Option(
+        "--scheduler", help="Dask scheduler address, tcp://host:8786.")] = None,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace an existing sweep file of a different sweep (a file of "
+                            "the same sweep is resumed, never wiped).")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", help="No progress bar and no per-march lines.")] = False,
 ) -> None:
     """Run one march per s over a grid and store the triads in an HDF5 file.
 
     Exit status: 0 when every grid point reached its reach, 1 when some stopped
     early or failed (the file records why), 2 for bad input, 130 when
     interrupted (the file keeps every finished point; run again to resume)."""
-    from contactst._sweep import StoreError, parse_s_values, read_status, run_sweep
-    from contactst._sweep import grid as sweep_grid
+    import contactst
+    from contactst._api import sweep_spec
+    from contactst._sweep import StoreError, parse_s_values, read_status
     from contactst._sweep.progress import SweepProgress, describe
 
     try:
-        spec = sweep_grid.preset(preset)
-        spec = sweep_grid.with_overrides(
-            spec, s_values=parse_s_values(s_values) if s_values else None, a_max=a_max, q=q,
-            holdout_s=parse_s_values(holdout) if holdout else None, phi_max=phi_max,
-            growth=None if growth is None else growth.value)
+        spec = sweep_spec(preset.value, s=parse_s_values(s_values) if s_values else None,
+                          holdout_s=parse_s_values(holdout) if holdout else None, a_max=a_max,
+                          phi_max_deg=phi_max, growth=None if growth is None else growth.value,
+                          mesh_ratio=q)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
-        if backend not in ("loky", "dask"):
-            raise ValueError(f"--backend must be 'loky' or 'dask', got {backend!r}")
-        if backend == "dask" and not scheduler:
+        if backend is Backend.dask and not scheduler:
             raise ValueError("--backend dask needs --scheduler ADDRESS (e.g. tcp://host:8786)")
     except ValueError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
-    typer.echo(describe(spec, preset, output, jobs, backend, scheduler))
+    typer.echo(describe(spec, preset.value, output, jobs, backend.value, scheduler))
     progress = SweepProgress(enabled=not quiet, log=not quiet)
     try:
         with progress:
-            summary = run_sweep(spec, output, jobs=jobs, backend=backend, scheduler=scheduler,
-                                overwrite=overwrite, on_start=progress.start,
-                                on_record=progress.record)
+            summary = contactst.sweep(output, spec=spec, jobs=jobs, backend=backend.value,
+                                      scheduler=scheduler, overwrite=overwrite,
+                                      on_start=progress.start, on_record=progress.record)
     except (StoreError, RuntimeError, ValueError) as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
@@ -108,8 +111,9 @@ def sweep(
 
 @app.command()
 def export(
-    table: Path = typer.Argument(..., help="A sweep file (HDF5)."),
-    output: Path = typer.Option(None, "--output", "-o", help="CSV file (default: stdout)."),
+    table: Annotated[Path, typer.Argument(help="A sweep file (HDF5).")],
+    output: Annotated[Optional[Path], typer.Option(
+        "--output", "-o", help="CSV file (default: stdout).")] = None,
 ) -> None:
     """Write a sweep file's triads as CSV: one row per contact size (s, phi_deg,
     a/R, d/R, W/(mu R), W/sigma, Gamma, ...; all dimensionless)."""

@@ -294,8 +294,7 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
                 mode: str, node: int | None = None, delta: float | None = None,
                 load: float = 0.0, lu: BorderedLU | None = None, xtol: float = 1e-10,
                 max_iter: int = 40, min_jacobian: float = 0.05,
-                linear: LinearContext | None = None, admissible: bool = False,
-                nodal_guard: bool = False) -> State:
+                linear: LinearContext | None = None, nodal_guard: bool = False) -> State:
     """Equilibrium state from the initial guess (x0, delta0).
 
     `lu`, a factorisation for the same bonded set at a nearby state, is used
@@ -329,8 +328,6 @@ def solve_state(hs: HalfSpace, bonds: BondedSet, x0: np.ndarray, delta0: float, 
             x_try = bonds.expand(y_try, x0)
             b_try, P_try, row_try = _rhs(hs, bonds, x_try, y_try[-1], mode, node, load)
             merit_try = np.linalg.norm(b_try)
-            if admissible and hs.bulk.min_jacobian(x_try) <= 0.0:
-                merit_try = np.inf
             # Below the floor the residual is round-off (far-field cells are
             # large), so only the increment can tell convergence there.
             if np.isfinite(merit_try) and (small or merit_try < merit or merit_try < floor):

@@ -6,8 +6,6 @@ s = sigma/(mu R).  The total potential energy of a state x is
     Pi(x) = U_E(x) + s (A_gel(x) - A_gel(0))
 
 (the pressure term integral of p (J - 1) vanishes at a discrete solution).
-With surface elasticity (surface_stress.SurfaceLaw) the surface term is the
-integral of psi - psi(1, 1) over the reference surface instead.
 Boundary conditions: u_r = 0 on the axis, u = 0 on the far arc r^2 + z^2 = L^2,
 top surface free (surface tension only) except where bonded to the sphere.
 """
@@ -21,19 +19,13 @@ from .assembly import Pattern
 from .bulk import Bulk
 from .mesh import MeshOptions, graded_halfspace
 from .surface import Surface
-from .surface_stress import SurfaceLaw
 
 
 class HalfSpace:
-    def __init__(self, s: float, mesh_options: MeshOptions = MeshOptions(), arrays=None,
-                 surface_elasticity: dict | None = None):
+    def __init__(self, s: float, mesh_options: MeshOptions = MeshOptions(), arrays=None):
         """`arrays`: None (the graded mesh of mesh_options), or (points, tri,
-        far_vertices, L) of another mesh of the same domain (a refinement,
-        solver/refine.py).  `surface_elasticity`: the SurfaceLaw moduli on
-        top of s (areal_modulus, skin); None is the paper's surface tension."""
+        far_vertices, L) of another mesh of the same domain."""
         self.s = float(s)
-        self.surface_elasticity = dict(surface_elasticity or {})
-        self.law = SurfaceLaw(self.s, **self.surface_elasticity)
         self.mesh_options = mesh_options
         if arrays is None:
             arrays = graded_halfspace(mesh_options, s)
@@ -76,11 +68,6 @@ class HalfSpace:
         R0[self.fixed_dofs] = 0.0
         self.residual_floor = 10.0 * float(np.linalg.norm(R0)) + 1e-15
 
-    def on_mesh(self, arrays) -> "HalfSpace":
-        """The same gel (s, surface law, mesh options) on another mesh."""
-        return HalfSpace(self.s, self.mesh_options, arrays=arrays,
-                         surface_elasticity=self.surface_elasticity)
-
     # -- state ----------------------------------------------------------------
     def reference_state(self) -> np.ndarray:
         """Stress-free state: u = 0 and pressure p = mu (q = p - mu = 0)."""
@@ -99,11 +86,8 @@ class HalfSpace:
         return self.surface.area_change(x)
 
     def surface_energy(self, x: np.ndarray) -> float:
-        """s (A_gel - A_gel,0), or with surface elasticity the integral of
-        psi - psi(1, 1) over the reference surface."""
-        if self.law.is_tension:
-            return self.s * self.area_change(x)
-        return float(np.sum(self.surface.reference_density() * self.law.energy(*self.surface.strains(x))))
+        """s (A_gel - A_gel,0)."""
+        return self.s * self.area_change(x)
 
     def energy(self, x: np.ndarray) -> float:
         """Gamma of a state: U_E + the surface energy."""
@@ -111,17 +95,13 @@ class HalfSpace:
 
     def residual(self, x: np.ndarray) -> np.ndarray:
         R = self.bulk.residual(x)
-        if not self.law.is_tension:
-            R += self.surface.law_gradient(x, self.law, self.n_dofs)
-        elif self.s:
+        if self.s:
             R += self.s * self.surface.area_gradient(x, self.n_dofs)
         return R
 
     def surface_hessian_values(self, x: np.ndarray) -> np.ndarray:
         """Entries of the surface term's tangent in the order of surface.pattern()."""
-        if self.law.is_tension:
-            return self.s * self.surface.local_hessians(x).ravel()
-        return self.surface.law_hessians(x, self.law).ravel()
+        return self.s * self.surface.local_hessians(x).ravel()
 
     def tangent(self, x: np.ndarray):
         vb = self.bulk.tangent_values(x)

@@ -24,6 +24,8 @@ from dataclasses import dataclass, asdict
 
 import numpy as np
 
+from . import retired
+
 
 @dataclass(frozen=True)
 class MeshOptions:
@@ -50,19 +52,6 @@ class MeshOptions:
               while phi grows fast, so one edge of ratio q covers many
               degrees there; the surface cells are then (q - 1)/(q_outer - 1)
               times longer in depth than wide.
-    diagonal: how each ring-by-angle cell is split into two triangles
-              (an experiment of benchmarks/past_equator/, issue 6).
-              'uniform' (the default): the diagonal from (ring i, angle j)
-              to (i + 1, j + 1) everywhere; 'flipped': the other diagonal;
-              'unionjack': alternating in a checkerboard, so diagonals meet
-              in fours (every other surface vertex is the apex of a fan of
-              four cells); 'alternate_rings': alternating ring by ring.
-    diagonal_rows: if set, only the top `diagonal_rows` angular rows (at the
-              surface) use `diagonal`, the rest stays 'uniform'.
-    fan_r:    None, or (r0, r1): the fans of cells around the top-surface
-              vertices with r0 <= r <= r1 are bisected `fan_levels` times
-              (solver/refine.py: angular resolution at future contact
-              lines, an experiment for issue 6).
     """
 
     q: float = 1.06
@@ -74,13 +63,15 @@ class MeshOptions:
     q_outer: float | None = None
     grade_start: float = 0.35
     grade_end: float = 0.9
-    diagonal: str = "uniform"
-    diagonal_rows: int | None = None
-    fan_r: tuple[float, float] | None = None
-    fan_levels: int = 1
 
     def as_dict(self) -> dict:
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "MeshOptions":
+        """Options from as_dict's output (old files' retired switches dropped)."""
+        d = retired.drop(d, retired.MESH, "mesh")
+        return cls(**d)
 
     def resolved_domain_radius(self, s: float) -> float:
         if self.domain_radius is not None:
@@ -134,24 +125,6 @@ def surface_angles(opts: MeshOptions) -> np.ndarray:
     return theta * (0.5 * np.pi / theta[-1])
 
 
-def cell_orientation(opts: MeshOptions, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
-    """True where cell (ring ii, angle jj) takes the other diagonal."""
-    kind = opts.diagonal
-    if kind == "uniform":
-        other = np.zeros(ii.shape, dtype=bool)
-    elif kind == "flipped":
-        other = np.ones(ii.shape, dtype=bool)
-    elif kind == "unionjack":
-        other = (ii + jj) % 2 == 1
-    elif kind == "alternate_rings":
-        other = ii % 2 == 1
-    else:
-        raise ValueError(f"unknown diagonal pattern {kind!r}")
-    if opts.diagonal_rows is not None:
-        other &= jj < opts.diagonal_rows
-    return other
-
-
 def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     """Points (2, N) and triangles (3, M) of the graded half-space mesh, plus
     the indices of the nodes on the far boundary."""
@@ -181,10 +154,6 @@ def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     # One diagonal direction everywhere keeps every ring a copy of the last.
     lower = np.vstack([node(ii, jj), node(ii + 1, jj), node(ii + 1, jj + 1)])
     upper = np.vstack([node(ii, jj), node(ii + 1, jj + 1), node(ii, jj + 1)])
-    other = cell_orientation(opts, ii, jj)
-    lower[:, other] = np.vstack([node(ii, jj), node(ii + 1, jj), node(ii, jj + 1)])[:, other]
-    upper[:, other] = np.vstack([node(ii + 1, jj), node(ii + 1, jj + 1),
-                                 node(ii, jj + 1)])[:, other]
     tri = np.hstack([fan, lower, upper])
 
     # Counter-clockwise orientation in the (r, z) plane.
@@ -194,9 +163,4 @@ def graded_halfspace(opts: MeshOptions, s: float = 0.0):
     tri[1, flip], tri[2, flip] = tri[2, flip].copy(), tri[1, flip].copy()
 
     far_nodes = node(rho.size - 1, np.arange(m + 1))
-    if opts.fan_r is not None:
-        from .refine import bisect_fans, surface_vertices_between
-        for _ in range(opts.fan_levels):
-            points, tri = bisect_fans(points, tri,
-                                      surface_vertices_between(points, *opts.fan_r))
     return points, tri, far_nodes, L

@@ -30,18 +30,18 @@ Below the equator, at large s, both give the same unloaded states (s = 10,
 q = 1.06: G to 1e-4 up to a/R = 0.5, 0.2% at 0.9).  Past it the rolled
 segment must land ahead of the contact line (roll_angle): the other root,
 which is the nearer one there, folds it back through the gel, and that was
-what stopped the first version at 95 deg.  By default the nodes move on
-straight lines to where they land (roll_path 'chord': the same end states
-as the rigid rotation, which folds cell corners on the way) and a state
-with a cell folded at a P2 node is refused (nodal_guard).  Reach on the
+what stopped the first version at 95 deg.  The nodes move on straight
+lines to where they land (the same end states as the rigid rotation, which
+folds cell corners on the way), and a state with a cell folded at a P2 node
+is refused.  Reach on the
 default mesh with r_fine = 3.5: phi = 83 deg at s = 1, 98 at s = 2, 118 at
 s = 5, 131 at s = 10, 148 at s = 20, 128 at s = 100 (loading: 82-90 deg),
 28-39 s per march; the stop is the gel's wedge at the contact line closing
 (W/sigma 1.65-2.06 there).  Each sub-state is predicted along the roll and
 no deep loaded states are visited (s = 10 to the equator: 69 s against
-loading's 173 s, side by side).  Refinement on a failed roll (refine_max)
-and the other experiment switches are off by default; see
-docs/past-equator-notes.md.
+loading's 173 s, side by side).  The experiments on the contact line's fold
+(refinement, remeshing, other roll paths) are in
+research/past-equator-notes.md.
 """
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ import numpy as np
 from .contact import BondedSet, polar_angle, sphere_centre
 from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, solve_state
 from .halfspace import HalfSpace
-from .march import (MarchResult, SolverOptions, _check_no_penetration, _integrate,
-                    _seed_state, finish)
-from .refine import node_map, refine_cells, transfer
+from .options import SolverOptions
+from .records import ContactSize, MarchResult, assemble
+from .steps import check_no_penetration, march_options, seed_state, seeded_contact, simpson
 
 
 def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
@@ -70,7 +70,7 @@ def roll_angle(b: np.ndarray, v: np.ndarray) -> float:
     nearer to alpha = 0 (at phi = 97 deg, s = 100, the free surface leaves
     horizontally: ahead is +103 deg, behind -89 deg); taking the nearer
     root there inverted the cells under the segment, which is what stopped
-    the march at 94-98 deg before (benchmarks/past_equator/)."""
+    the march at 94-98 deg before (research/past-equator-notes.md)."""
     lv = np.hypot(*v)
     if lv >= 2.0:
         raise ConvergenceError("the next node is farther than the sphere's diameter from the "
@@ -89,10 +89,11 @@ def _rot(alpha: float, v: np.ndarray) -> np.ndarray:
 
 
 def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samples: int,
-          solve_kw: dict, max_halvings: int = 6, path: str = "rigid"):
+          solve_kw: dict, max_halvings: int = 6):
     """Bond `nodes` (a surface edge's mid-side node and its far vertex, or one
     node) and roll them onto the sphere at zero load, as one rigid segment
-    about the contact line, until the last lies on the sphere.  Rolling them
+    about the contact line, until the last lies on the sphere: each node on
+    the chord from where it is to where the rotation lands it.  Rolling them
     together keeps the P2 edge straight: a mid-side node rolled alone folds
     its edge at the midpoint by the whole opening angle of the contact line
     (90 deg at the equator), which inverts the cell.  Returns the final
@@ -109,17 +110,10 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
     lift[-1] = 0.0
 
     def offsets(t):
-        if path == "chord":  # straight from where the nodes are to where they land
-            return (1 - t) * (b + v) + t * u1 * (1.0 + lift)[:, None]
-        u = b + _rot(t * alpha, v.T).T
-        return u * (1.0 + t * lift)[:, None]
+        return (1 - t) * (b + v) + t * u1 * (1.0 + lift)[:, None]
 
     def doffsets(t):
-        if path == "chord":
-            return u1 * (1.0 + lift)[:, None] - (b + v)
-        u = b + _rot(t * alpha, v.T).T
-        du = alpha * _rot(t * alpha + 0.5 * np.pi, v.T).T
-        return du * (1.0 + t * lift)[:, None] + u * lift[:, None]
+        return u1 * (1.0 + lift)[:, None] - (b + v)
 
     bonds.bond(nodes, offsets(0.0))
     m, n = nodes.size, hs.n_nodes
@@ -169,240 +163,56 @@ def _roll(hs: HalfSpace, bonds: BondedSet, nodes: np.ndarray, state: State, samp
             n_fact += st.factorizations
             sub.pop()
         rates.append(rate(state, t))
-    work = _integrate(ts, np.asarray(rates))
+    work = simpson(ts, np.asarray(rates))
     return state, work, its, n_fact
 
 
-def _refine_ahead(hs: HalfSpace, saved, state: State, ahead: np.ndarray,
-                  options: SolverOptions, solve_kw: dict):
-    """Red-refine the cells that touch the next surface vertices `ahead`
-    (with the top-surface edges: the rolled edges get shorter), transfer the
-    last equilibrium and re-solve it at zero load on the refined mesh."""
-    n_vertices = hs.mesh.p.shape[1]
-    verts = ahead[ahead < n_vertices]
-    cells = np.nonzero(np.isin(hs.mesh.t, verts).any(axis=0))[0]
-    points, tri = refine_cells(hs.mesh.p, hs.mesh.t, cells)
-    new = hs.on_mesh((points, tri, hs.far_vertices, hs.domain_radius))
-    x = transfer(hs, state.x, new)
-    bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
-    bonds.bond(node_map(hs.X, new.X, saved[0]), saved[1])
-    linear = LinearContext(new, options.linear_solver)
-    kw = dict(solve_kw, linear=linear)
-    e_old = hs.energy(state.x)
-    e_transfer = new.energy(bonds.expand(bonds.restrict(x, state.delta), x))
-    j_transfer = float(new.bulk.min_jacobian(x))
-    if j_transfer < kw.get("min_jacobian", 0.05):
-        # The old state was inverted between its quadrature points: the
-        # guard there did not see it.  Say so.
-        raise ConvergenceError(f"the last accepted state has min J = {j_transfer:.3f} between "
-                               f"its quadrature points (seen on the refined mesh)")
-    st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
-    entry = dict(min_J_transfer=j_transfer, cells=int(cells.size), n_dofs=int(new.n_dofs), energy_old=e_old,
-                 energy_transfer=e_transfer, energy_new=float(new.energy(st.x)),
-                 min_J=float(new.bulk.min_jacobian(st.x)), X_old=hs.X)
-    return new, bonds, st, linear, entry
-
-
-def _refined(hs: HalfSpace, saved, state: State, ahead: np.ndarray, options: SolverOptions,
-             solve_kw: dict, profile_nodes: np.ndarray, step: int, reason: str):
-    """_refine_ahead and the march's bookkeeping: the refined mesh, bonds,
-    state, solve options (its linear context) and profile nodes renumbered
-    on it, and the log entry."""
-    new, bonds, st, linear, entry = _refine_ahead(hs, saved, state, ahead, options, solve_kw)
-    entry.update(step=step, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))), reason=reason)
-    profile_nodes = node_map(entry.pop("X_old"), new.X, profile_nodes)
-    return new, bonds, st, dict(solve_kw, linear=linear), profile_nodes, entry
-
-
-def _remeshed(hs: HalfSpace, saved, state: State, options: SolverOptions, solve_kw: dict,
-              profile_nodes: np.ndarray, step: int, reason: str):
-    """Current-configuration remesh of the tip (solver/remesh.py) at the last
-    equilibrium (bonded set `saved`), the state transferred and re-solved at
-    zero load.  Returns what _refined does."""
-    from .remesh import carried_bonds, map_nodes, remesh_tip, tip_min_nodal_jacobian
-    from .remesh import transfer as pull_back
-    ro = options.remesh
-    try:
-        arrays, patch, entry = remesh_tip(hs, state.x, saved[0], ro)
-        new = hs.on_mesh(arrays)
-        x = pull_back(hs, state.x, new, patch)
-        bonds = BondedSet(new.n_nodes, new.n_dofs, new.fixed_dofs, new.X)
-        nodes_b, offsets_b, entry_bonded = carried_bonds(hs, new, x, saved, state.delta)
-        bonds.bond(nodes_b, offsets_b)
-        profile_nodes = map_nodes(hs.X, new.X, profile_nodes, among=new.surface_nodes)
-    except ValueError as err:
-        raise ConvergenceError(f"remesh: {err}") from err
-    x = bonds.expand(bonds.restrict(x, state.delta), x)
-    linear = LinearContext(new, options.linear_solver)
-    kw = dict(solve_kw, linear=linear)
-    xc = sphere_centre(state.delta) + saved[1][-1]
-    e_old = hs.energy(state.x)
-    entry.update(step=step, reason=reason, bonded_added=entry_bonded, phi_deg=float(np.degrees(polar_angle(saved[1][-1]))),
-                 energy_old=e_old, energy_transfer=new.energy(x),
-                 min_J_nodes_old=float(tip_min_nodal_jacobian(hs, state.x, xc, ro.radius)),
-                 min_J_nodes_transfer=float(tip_min_nodal_jacobian(new, x, xc, ro.radius)),
-                 n_dofs=int(new.n_dofs))
-    st = solve_state(new, bonds, x, state.delta, mode="load", load=0.0, **kw)
-    entry.update(energy_new=float(new.energy(st.x)), delta_old=float(state.delta),
-                 delta_new=float(st.delta),
-                 min_J_nodes_new=float(tip_min_nodal_jacobian(new, st.x, xc, ro.radius)))
-    return new, bonds, st, kw, profile_nodes, entry
-
-
-def _remesh_trigger(hs: HalfSpace, state: State, bonds: BondedSet, node: int, ro) -> str | None:
-    """Why the accepted state should be remeshed before the next roll, if so."""
-    from .remesh import tip_min_nodal_jacobian
-    ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
-    length = float(np.hypot(*(ends[1] - ends[0])))
-    if ro.edge_max is not None and length > ro.edge_max:
-        return f"next edge {length:.3f} R long"
-    if ro.j_trigger is not None:
-        j = tip_min_nodal_jacobian(hs, state.x, ends[0], ro.radius)
-        if j < ro.j_trigger:
-            return f"min nodal J {j:.3f} at the tip"
-    return None
-
-
-def run_rolling_march(s: float, phi_max_deg: float = 150.0,
-                      options: SolverOptions = SolverOptions(), progress=None,
-                      surface_elasticity: dict | None = None) -> MarchResult:
+def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
+                      progress=None, on_size=None) -> MarchResult:
     """March the contact at zero load from the seed to the contact angle phi_max_deg."""
     t_start = time.perf_counter()
-    hs = HalfSpace(s, options.mesh, surface_elasticity=surface_elasticity)
-    bonds = BondedSet(hs.n_nodes, hs.n_dofs, hs.fixed_dofs, hs.X)
+    hs = HalfSpace(s, options.mesh)
+    bonds, k = seeded_contact(hs, max(options.a_seed, 1e-12))
     nodes = hs.surface_nodes
-    Xr = hs.X[0, nodes]
-    seed = nodes[Xr <= max(options.a_seed, 1e-12)]
-    bonds.bond(seed, np.column_stack([hs.X[0, seed], -np.sqrt(1 - hs.X[0, seed] ** 2)]))
-    k = seed.size
-    profile_nodes = nodes[Xr <= options.profile_radius]
+    profile_nodes = nodes[hs.X[0, nodes] <= options.profile_radius]
     n_vertices = hs.mesh.p.shape[1]
     linear = LinearContext(hs, options.linear_solver)
     solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear,
-                    admissible=options.admissible, nodal_guard=options.nodal_guard)
+                    nodal_guard=True)
     ns = max(options.unload_samples, 1)
 
-    start = _seed_state(hs, bonds, nodes[k], solve_kw)
+    start = seed_state(hs, bonds, nodes[k], solve_kw)
     state = solve_state(hs, bonds, start.x, start.delta, mode="load", load=0.0, **solve_kw)
     work = hs.energy(state.x)  # the seed is bonded without history
-    rec = {key: [] for key in ("phi", "a", "area", "d", "ge", "gw", "ld", "lp", "ud", "up",
-                               "pr", "pz", "it", "nf")}
+    sizes: list[ContactSize] = []
     failure = None
     phi_max = np.radians(phi_max_deg)
-    remesh_log = []  # one entry per refinement (solver/refine.py)
-    quality = []     # per recorded state: min J at the quadrature points, at the P2 nodes
-    tries = 0        # refinements at the current contact step
-    pre_remeshed = False  # the accepted state was looked at for a remesh (options.remesh)
+    no_curve = np.zeros(0)
     while k < nodes.size:
         # A surface edge at a time: its mid-side node and far vertex (the
         # surface nodes alternate vertex, mid-side, vertex, ...).
-        width = 2 * options.roll_edges
-        group = nodes[k:k + width] if nodes[k] >= n_vertices else nodes[k:k + 1]
-        node = group[-1]
-        saved = (bonds.nodes.copy(), bonds.offsets.copy())
-        if options.remesh is not None and not pre_remeshed:
-            pre_remeshed = True  # one look per accepted state
-            why = _remesh_trigger(hs, state, bonds, node, options.remesh)
-            if why is not None:
-                try:
-                    hs, bonds, state, solve_kw, profile_nodes, entry = _remeshed(
-                        hs, saved, state, options, solve_kw, profile_nodes, k, why)
-                except ConvergenceError as err2:
-                    # keep the old mesh and roll on it
-                    remesh_log.append(dict(step=k, reason=why, failed=str(err2)))
-                else:
-                    remesh_log.append(entry)
-                    nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
-                    k = int(np.nonzero(nodes == bonds.nodes[-1])[0][0]) + 1
-                    continue
-        if options.max_edge is not None and tries < options.refine_max:
-            ends = hs.positions(state.x, np.array([bonds.nodes[-1], node]))
-            if np.hypot(*(ends[1] - ends[0])) > options.max_edge:
-                # The next edge is long where it is now (the free surface
-                # ahead of the contact line is stretched several-fold past
-                # the equator): refine before rolling it.
-                tries += 1
-                try:
-                    hs, bonds, state, solve_kw, profile_nodes, entry = _refined(
-                        hs, saved, state, nodes[k:k + 4], options, solve_kw, profile_nodes,
-                        k, f"edge longer than {options.max_edge} R")
-                except ConvergenceError as err2:
-                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): "
-                               f"refinement of a long edge failed: {err2}")
-                    break
-                remesh_log.append(entry)
-                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
-                continue
+        group = nodes[k:k + 2] if nodes[k] >= n_vertices else nodes[k:k + 1]
         try:
-            new_state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw,
-                                              path=options.roll_path)
-            _check_no_penetration(hs, new_state, nodes[k + group.size:])
+            state, w, its, n_fact = _roll(hs, bonds, group, state, ns, solve_kw)
+            check_no_penetration(hs, state, nodes[k + group.size:])
         except ConvergenceError as err:
-            if options.remesh is not None and tries < options.remesh.max_tries:
-                # Back to the last equilibrium, remesh the tip in the current
-                # configuration, roll again.
-                tries += 1
-                try:
-                    hs, bonds, state, solve_kw, profile_nodes, entry = _remeshed(
-                        hs, saved, state, options, solve_kw, profile_nodes, k, str(err))
-                except ConvergenceError as err2:
-                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
-                               f"remesh {tries} failed: {err2}")
-                    break
-                remesh_log.append(entry)
-                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
-                k = int(np.nonzero(nodes == bonds.nodes[-1])[0][0]) + 1
-                continue
-            if tries < options.refine_max:
-                # Never invert silently, never stop without trying: go back to
-                # the last equilibrium (before this roll), refine the cells
-                # around the next surface vertices, transfer the state
-                # (exactly: nested spaces), re-solve and roll again.
-                tries += 1
-                try:
-                    hs, bonds, state, solve_kw, profile_nodes, entry = _refined(
-                        hs, saved, state, nodes[k:k + 4], options, solve_kw, profile_nodes,
-                        k, str(err))
-                except ConvergenceError as err2:
-                    failure = (f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}; "
-                               f"refinement {tries} failed: {err2}")
-                    break
-                remesh_log.append(entry)
-                nodes, n_vertices = hs.surface_nodes, hs.mesh.p.shape[1]
-                continue
-            failure = f"contact step {k} (node at r = {hs.X[0, node]:.4g} R): {err}"
-            if tries:
-                failure += f" (after {tries} refinements or remeshes at this step)"
+            failure = f"contact step {k} (node at r = {hs.X[0, group[-1]]:.4g} R): {err}"
             break
-        state = new_state
-        tries = 0
-        pre_remeshed = False
         work += w
-        carry_its, carry_fact = its, n_fact
         phi = polar_angle(bonds.offsets[-1])
         k += group.size
         if phi > phi_max:
             break
         pr = hs.positions(state.x, profile_nodes)
-        rec["phi"].append(phi)
-        rec["a"].append(bonds.offsets[-1][0])
-        rec["area"].append(2 * np.pi * (1 - np.cos(phi)))
-        rec["d"].append(state.delta)
-        rec["ge"].append(hs.energy(state.x))
-        rec["gw"].append(work)
-        rec["ld"].append(state.delta)
-        rec["lp"].append(0.0)
-        rec["ud"].append(np.full(ns + 2, state.delta))
-        rec["up"].append(np.zeros(ns + 2))
-        rec["pr"].append(pr[:, 0])
-        rec["pz"].append(pr[:, 1])
-        quality.append((float(hs.bulk.min_jacobian(state.x)),
-                        float(hs.bulk.min_nodal_jacobian(state.x))))
-        rec["it"].append(carry_its)
-        rec["nf"].append(carry_fact)
+        sizes.append(ContactSize(
+            phi=phi, a_over_R=bonds.offsets[-1][0], d_raw=state.delta,
+            Gamma=hs.energy(state.x), Gamma_work=work, load_delta=state.delta, load_P=0.0,
+            unload_delta=no_curve, unload_P=no_curve, profile_r=pr[:, 0], profile_z=pr[:, 1],
+            newton_iterations=its, factorizations=n_fact))
+        if on_size is not None:
+            on_size(hs, state, sizes[-1])
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
-    result = finish(hs, s, options, rec, failure, t_start)
-    result.remesh_log = remesh_log
-    result.quality = np.asarray(quality).reshape(-1, 2)
-    return result
+    return assemble(sizes, s=s, n_dofs=hs.n_dofs,
+                    options=march_options(hs, options.as_dict()), failure=failure,
+                    wall_time=time.perf_counter() - t_start)

@@ -10,14 +10,6 @@ The energy is included on the whole top surface, as in the paper: the part in
 contact is bonded to the sphere and only translates with it, which leaves its
 area unchanged, so only the free part contributes to the residual.  The
 gradient and Hessian below are exact derivatives of the quadrature of A.
-
-A surface with a strain-dependent surface stress (surface_stress.py) has an
-energy per unit reference area psi(lambda_s, lambda_theta) of its two
-stretches, along the surface (|x'| / |X'|) and around the axis (x_r / X_r).
-``strains`` gives lambda - 1 at every Gauss point, ``law_gradient`` and
-``law_hessians`` the energy's gradient and element Hessians for a law; the area terms above are
-the law s lambda_s lambda_theta, kept separate because the paper's model
-needs nothing else.
 """
 
 from __future__ import annotations
@@ -45,9 +37,6 @@ class Surface:
         self.X = node_coords[:, edge_nodes].transpose(1, 2, 0)  # (Ne, 3, 2)
         # Local dofs of an edge: u_r of its 3 nodes, then u_z of its 3 nodes.
         self.dofs = np.hstack([edge_nodes, edge_nodes + n_nodes])  # (Ne, 6)
-        rq, _, tn = self._area_density(self.X)
-        self._R0 = rq                                   # X_r at the Gauss points
-        self._reference_density = 2 * np.pi * rq * tn * WEIGHTS
 
     def positions(self, x: np.ndarray) -> np.ndarray:
         u = np.stack([x[self.edge_nodes], x[self.edge_nodes + self.n_nodes]], axis=-1)
@@ -81,60 +70,6 @@ class Surface:
         n0 = np.sqrt(np.sum(t0 ** 2, axis=1))
         n1 = np.sqrt(np.sum((t0 + dt) ** 2, axis=1))
         return n0, n1, (2 * np.sum(t0 * dt, axis=1) + np.sum(dt ** 2, axis=1)) / (n1 + n0)
-
-    def reference_density(self) -> np.ndarray:
-        """A_g (Ne, G): the reference area carried by each Gauss point."""
-        return self._reference_density
-
-    def strains(self, x: np.ndarray):
-        """lambda_s - 1 and lambda_theta - 1 at the Gauss points (Ne, G)."""
-        u = self.positions(x) - self.X
-        n0, _, dn = self._length_change(u)
-        dr = np.einsum("ag,eac->ecg", N, u)[:, 0]
-        return dn / n0, dr / self._R0
-
-    def _law_point_terms(self, x: np.ndarray, law):
-        """Per Gauss point: the stretches' derivatives in the local dofs
-        (Ne, G, 6), the law's first and second derivatives, the unit tangent
-        and |x'|, |X'|."""
-        pos = self.positions(x)
-        u = pos - self.X
-        rq, t, tn = self._area_density(pos)
-        T0, _, dn = self._length_change(u)            # |X'|, |x'| - |X'|
-        R0 = self._R0
-        ls = 1 + dn / T0
-        lt = 1 + np.einsum("ag,eac->ecg", N, u)[:, 0] / R0
-        e_hat = t / tn[:, None]
-        Ne, G = rq.shape
-        # d lambda_s / d(local dofs) = e_i N'_a / |X'| ; d lambda_theta = N_a / X_r (r only)
-        dls = np.concatenate([np.einsum("ag,eg->ega", DN, e_hat[:, 0] / T0),
-                              np.einsum("ag,eg->ega", DN, e_hat[:, 1] / T0)], axis=2)
-        dlt = np.concatenate([np.einsum("ag,eg->ega", N, 1 / R0), np.zeros((Ne, G, 3))], axis=2)
-        return dls, dlt, ls, lt, e_hat, tn, T0
-
-    def law_gradient(self, x: np.ndarray, law, n_dofs: int) -> np.ndarray:
-        """The gradient of the surface energy of `law` (surface_stress.SurfaceLaw)."""
-        dls, dlt, ls, lt, *_ = self._law_point_terms(x, law)
-        A = self._reference_density
-        ps, pt = law.first(ls, lt)
-        g = np.einsum("ega,eg->ea", dls, A * ps) + np.einsum("ega,eg->ea", dlt, A * pt)
-        return np.bincount(self.dofs.ravel(), g.ravel(), minlength=n_dofs)
-
-    def law_hessians(self, x: np.ndarray, law) -> np.ndarray:
-        """Element Hessians (Ne, 6, 6) of the surface energy of `law`, in the
-        local dof order."""
-        dls, dlt, ls, lt, e_hat, tn, T0 = self._law_point_terms(x, law)
-        A = self._reference_density
-        ps, _ = law.first(ls, lt)
-        pss, pst, ptt = law.second(ls, lt)
-        H = (np.einsum("ega,egb,eg->eab", dls, dls, A * pss)
-             + np.einsum("ega,egb,eg->eab", dls, dlt, A * pst)
-             + np.einsum("ega,egb,eg->eab", dlt, dls, A * pst)
-             + np.einsum("ega,egb,eg->eab", dlt, dlt, A * ptt))
-        # psi_s d^2 lambda_s: N'_a N'_b (delta_ij - e_i e_j) / (|x'| |X'|)
-        proj = np.eye(2)[None, :, :, None] - e_hat[:, :, None] * e_hat[:, None, :]
-        H2 = np.einsum("eijg,ag,bg,eg->eiajb", proj, DN, DN, A * ps / (tn * T0))
-        return H + H2.reshape(H.shape)
 
     def area_gradient(self, x: np.ndarray, n_dofs: int) -> np.ndarray:
         rq, t, tn = self._area_density(self.positions(x))

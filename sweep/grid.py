@@ -22,11 +22,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
-from contactst.solver.march import GROWTH, validate
-from contactst.solver.remesh import RemeshOptions
+from contactst.solver.options import GROWTH, S_MAX, validate
 
 PARAMETERS = ("s",)  # the sweep's dimensions, in order
-S_MAX = 1000.0
 
 
 @dataclass(frozen=True)
@@ -46,15 +44,6 @@ class SweepSpec:
               which then replaces a_max as the reach (past the equator,
               phi > 90, a/R falls again and cannot say how far to go; it
               needs solver.growth = 'rolling').
-    mesh_from_s: pairs (s_min, {MeshOptions field: value}), s_min rising:
-              the marches with s >= s_min (table and held out) take these
-              mesh values instead of solver.mesh's (the last pair that
-              applies).  Why: past the equator coarser cells at the contact
-              line fold later, so at large s, where they cost little
-              accuracy, they carry a march further (docs/past-equator-
-              notes.md, 10.2 and 10.6; the published preset does not use
-              it).  Each march's own options are in its group's
-              solver_options.
     """
 
     s_values: tuple[float, ...]
@@ -62,7 +51,6 @@ class SweepSpec:
     solver: SolverOptions = field(default_factory=SolverOptions)
     holdout_s: tuple[float, ...] = ()
     phi_max: float | None = None
-    mesh_from_s: tuple = ()
 
     def __post_init__(self):
         vals = tuple(sorted({float(v) for v in self.s_values}))
@@ -88,7 +76,6 @@ class SweepSpec:
             raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
                              f"a_seed = {self.solver.a_seed}")
         object.__setattr__(self, "s_values", vals)
-        object.__setattr__(self, "mesh_from_s", _checked_mesh_from_s(self.mesh_from_s))
 
     @property
     def phi_max_deg(self) -> float:
@@ -112,16 +99,10 @@ class SweepSpec:
         return ([Job("marches", i, p) for i, p in enumerate(self.points())]
                 + [Job("holdout", i, {"s": s}) for i, s in enumerate(self.holdout_s)])
 
-    def mesh_for(self, s: float) -> MeshOptions:
-        """The table's mesh of the march at s (mesh_from_s applied)."""
-        m = self.solver.mesh
-        for s_min, values in self.mesh_from_s:
-            if s >= s_min:
-                m = replace(self.solver.mesh, **values)
-        return m
-
     def solver_for(self, role: str, s: float = 0.0) -> SolverOptions:
-        m = self.mesh_for(s)
+        """The options of a march: held-out marches on a mesh shifted by
+        half a ring, so that their contact sizes fall between the table's."""
+        m = self.solver.mesh
         if role == "holdout":
             m = replace(m, r_inner=m.r_inner * math.sqrt(m.q))
         return replace(self.solver, mesh=m)
@@ -143,8 +124,6 @@ class SweepSpec:
              "holdout_s": list(self.holdout_s)}
         if self.phi_max is not None:  # absent in files written before it existed
             d["phi_max"] = self.phi_max
-        if self.mesh_from_s:  # the same
-            d["mesh_from_s"] = [[s_min, dict(values)] for s_min, values in self.mesh_from_s]
         return d
 
     def to_json(self) -> str:
@@ -153,40 +132,12 @@ class SweepSpec:
     @classmethod
     def from_json(cls, text: str) -> "SweepSpec":
         d = json.loads(text)
-        solver = dict(d["solver"])
-        mesh = MeshOptions(**solver.pop("mesh"))
-        if solver.get("remesh") is not None:
-            solver["remesh"] = RemeshOptions(**solver["remesh"])
+        if d.get("mesh_from_s"):
+            raise ValueError("this sweep used a per-s mesh (mesh_from_s), an experiment "
+                             "this version does not run (see research/)")
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
-                   solver=SolverOptions(mesh=mesh, **solver),
-                   holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"),
-                   mesh_from_s=tuple((s_min, values) for s_min, values in d.get("mesh_from_s", ())))
-
-
-def _checked_mesh_from_s(pairs) -> tuple:
-    """mesh_from_s as a tuple of (float s_min, dict), with its mesh options
-    checked by building them (a ValueError names what is wrong)."""
-    out = []
-    for pair in pairs:
-        try:
-            s_min, values = pair
-            s_min, values = float(s_min), dict(values)
-        except (TypeError, ValueError):
-            raise ValueError(f"mesh_from_s takes pairs (s_min, {{mesh option: value}}), "
-                             f"got {pair!r}") from None
-        try:
-            mesh = MeshOptions(**values)
-        except TypeError as err:
-            raise ValueError(f"mesh_from_s at s >= {s_min:g}: {err}") from None
-        if not (math.isfinite(s_min) and 0 <= s_min <= S_MAX):
-            raise ValueError(f"mesh_from_s: s_min must be in [0, {S_MAX:g}], got {s_min}")
-        if not (math.isfinite(mesh.q) and 1 < mesh.q <= 2):
-            raise ValueError(f"mesh_from_s at s >= {s_min:g}: the mesh ratio q must be in "
-                             f"(1, 2], got {mesh.q}")
-        out.append((s_min, values))
-    if [p[0] for p in out] != sorted({p[0] for p in out}):
-        raise ValueError("mesh_from_s: the s_min must rise, each once")
-    return tuple(out)
+                   solver=SolverOptions.from_dict(d["solver"]),
+                   holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"))
 
 
 def point_label(index: int, point: dict) -> str:
@@ -237,10 +188,6 @@ def preset(name: str) -> SweepSpec:
                 equator; rolling from s = 2 up, which passes it) and the
                 fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
                 the contact line's reference radius reaches about 2 R).
-                Not mesh_from_s = ((50, {"q": 1.12}),): it takes s = 50 and
-                100 from 128 to 146 deg, but with half the states (46 for
-                88), and the 1/s extrapolation onto the liquid limit from
-                them loses a factor 3 in phi (notes, section 10.6).
     """
     if name == "quick":
         return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0, 100.0), a_max=0.5,
@@ -289,9 +236,9 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
     """The spec with the command line's explicit choices put in."""
     if a_max is not None and phi_max is not None:
         raise ValueError("give --a-max or --phi-max, not both")
-    solver, mesh_from_s = spec.solver, spec.mesh_from_s
+    solver = spec.solver
     if q is not None:  # the user's q, for every march
-        solver, mesh_from_s = replace(solver, mesh=replace(solver.mesh, q=q)), ()
+        solver = replace(solver, mesh=replace(solver.mesh, q=q))
     if growth is not None:
         solver = replace(solver, growth=growth)
     # An explicit s grid is the user's own sweep: the preset's held-out
@@ -301,5 +248,4 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
                      holdout_s=holdout_s if holdout_s is not None else
                      spec.holdout_s if s_values is None else (),
                      phi_max=phi_max if phi_max is not None else
-                     None if a_max is not None else spec.phi_max,
-                     mesh_from_s=mesh_from_s)
+                     None if a_max is not None else spec.phi_max)

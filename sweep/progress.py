@@ -7,7 +7,7 @@ import math
 import os
 import sys
 
-from contactst.solver.march import AUTO_ROLLING_FROM_S
+from contactst.solver.options import AUTO_ROLLING_FROM_S
 
 from .grid import SweepSpec
 
@@ -30,8 +30,6 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
         + ("" if spec.solver.growth == "loading" else f"; grown by {spec.solver.growth}"),
         f"  mesh: ring ratio q = {m.q:g} out to {m.r_fine:g} R, domain radius "
         + ("max(200, 50 s) R" if m.domain_radius is None else f"{m.domain_radius:g} R")
-        + "".join(f"; from s = {s_min:g}: " + ", ".join(f"{k} = {v:g}" for k, v in values.items())
-                  for s_min, values in spec.mesh_from_s)
         + ("" if spec.solver.growth != "auto" else
            f"\n  growth auto: the paper's loading below s = {AUTO_ROLLING_FROM_S:g} "
            "(stops at the equator), rolling at zero load from there up"),

@@ -18,7 +18,8 @@ Gamma over mu R^3, loads over mu R^2)::
         W_over_sigma, Gamma, Gamma_work, G, G_noise, newton_iterations,
         factorizations              (n_sizes,)
         load_delta, load_P          (n_sizes,)  loading curve
-        unload_delta, unload_P      (n_sizes, k) unloading curves
+        unload_delta, unload_P      (n_sizes, k) unloading curves (k = 0: grown
+                                    at zero load, no unloading)
         profiles_r, profiles_z      (n_sizes, m) unloaded surface profiles
     /triads/contact_radius  (N, 3) a/R, W/(mu R), W/sigma   attrs: columns
     /triads/depth           (N, 3) d/R, W/(mu R), W/sigma   attrs: columns
@@ -46,6 +47,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from contactst.solver.records import STORED
+
 from . import provenance
 from .grid import PARAMETERS, Job, SweepSpec, label_index
 
@@ -67,17 +70,6 @@ DEFINITIONS = {
     "load_delta": "sphere displacement delta over R on the loading curve",
     "load_P": "load P over mu R^2 on the loading curve",
 }
-
-MARCH_FIELDS = {  # dataset name -> MarchResult attribute
-    "phi": "phi", "a_over_R": "a_over_R", "area": "area", "d_over_R": "d_over_R",
-    "d_raw": "d_raw", "d_noise": "d_noise", "W_over_muR": "W_over_muR",
-    "W_over_sigma": "W_over_sigma", "Gamma": "gamma_energy", "Gamma_work": "gamma_work",
-    "G": "G", "G_noise": "G_noise", "newton_iterations": "newton_iterations",
-    "factorizations": "factorizations", "load_delta": "load_delta", "load_P": "load_P",
-    "unload_delta": "unload_delta", "unload_P": "unload_P",
-    "profiles_r": "profiles_r", "profiles_z": "profiles_z",
-}
-
 
 class StoreError(Exception):
     """The output file cannot be used (foreign, corrupt, or another sweep's)."""
@@ -157,8 +149,8 @@ def write_march(path: Path, job: Job, record: dict) -> None:
             g.attrs["n_dofs"] = result.n_dofs
             g.attrs["domain_radius"] = result.options["domain_radius"]
             g.attrs["solver_options"] = json.dumps(result.options, sort_keys=True)
-            for name, attr in MARCH_FIELDS.items():
-                g.create_dataset(name, data=np.asarray(getattr(result, attr)))
+            for name in STORED:
+                g.create_dataset(name, data=np.asarray(getattr(result, name)))
         _rebuild_triads(f)
         f.attrs["updated"] = provenance.now()
 

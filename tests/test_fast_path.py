@@ -10,7 +10,7 @@ from contactst.solver.linalg import pardiso_available
 
 COARSE = dict(mesh=MeshOptions(q=1.08), a_seed=0.02)
 PHI_DEG = 6.0  # about 22 contact sizes: the fit behind G and d/R is exercised
-FIELDS = ("a_over_R", "d_over_R", "G", "gamma_energy", "gamma_work", "load_P", "unload_P")
+FIELDS = ("a_over_R", "d_over_R", "G", "Gamma", "Gamma_work", "load_P", "unload_P")
 
 
 @pytest.fixture(scope="module")

@@ -35,20 +35,6 @@ def test_cli_refuses_contact_past_equator():
     assert "phi" in result.output
 
 
-@pytest.mark.parametrize("flag", ["--areal-modulus", "--skin"])
-def test_cli_refuses_negative_surface_moduli(flag):
-    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "10", flag, "-0.1"])
-    assert result.exit_code == 2
-    assert "must be >= 0" in result.output
-
-
-def test_cli_surface_elasticity_is_said_in_the_header():
-    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "6", "--mesh-ratio", "1.12",
-                                      "--areal-modulus", "0.5", "--quiet"])
-    assert result.exit_code == 0, result.output
-    assert "Lambda/(mu R) = 0.5" in result.output.splitlines()[0]
-
-
 def test_cli_refuses_unknown_growth():
     for cmd in (["solve", "--s", "1", "--phi-max", "10"],
                 ["sweep", "--preset", "quick", "--s", "1", "-o", "never-written.h5"]):
@@ -60,7 +46,7 @@ def test_cli_refuses_unknown_growth():
 
 def test_failed_step_is_recorded_not_raised(monkeypatch):
     """A march that cannot go on keeps what it finished and says why."""
-    import contactst.solver.march as march
+    import contactst.solver.loading as march
     from contactst.solver import MeshOptions, SolverOptions
     from contactst.solver.equilibrium import ConvergenceError
 
@@ -77,7 +63,7 @@ def test_failed_step_is_recorded_not_raised(monkeypatch):
     r = run_march(1.0, 20.0, SolverOptions(mesh=MeshOptions(q=1.15), a_seed=0.03))
     assert r.failure is not None and "injected failure" in r.failure
     assert r.phi.size > 0
-    assert r.phi.size == r.d_over_R.size == r.gamma_energy.size
+    assert r.phi.size == r.d_over_R.size == r.Gamma.size
     assert np.all(np.isfinite(r.d_raw))
 
 

@@ -1,7 +1,6 @@
 """The discrete operators against calculus and geometry, not against themselves:
 the residual is the derivative of the energy, the tangent the derivative of the
-residual (for the paper's surface tension and for the surface laws of
-surface_stress.py), surface areas those of known surfaces of revolution."""
+residual, surface areas those of known surfaces of revolution."""
 
 import numpy as np
 import pytest
@@ -10,33 +9,19 @@ from contactst.solver import MeshOptions, neohooke
 from contactst.solver.halfspace import HalfSpace
 
 
-SMALL = MeshOptions(q=1.15, r_inner=0.01, domain_radius=20.0)
-# The paper's surface tension, and the surface laws of surface_stress.py.
-LAWS = [None, dict(areal_modulus=0.7), dict(skin=0.3), dict(areal_modulus=0.2, skin=0.5)]
-
-
-@pytest.fixture(scope="module", params=LAWS, ids=lambda d: "tension" if d is None else ",".join(d))
-def any_halfspace(request, small_halfspace):
-    if request.param is None:
-        return small_halfspace
-    return HalfSpace(2.0, SMALL, surface_elasticity=request.param)
+@pytest.fixture(scope="module")
+def any_halfspace(small_halfspace):
+    return small_halfspace
 
 
 def total_energy(hs, x):
     H, q = hs.bulk.fields(x)
     bulk = np.sum((neohooke.strain_energy_density(H) - q * neohooke.volume_change(H)) * hs.bulk.dV)
-    surface = hs.s * hs.surface.area(x) if hs.law.is_tension else hs.surface_energy(x)
-    return bulk + surface
+    return bulk + hs.s * hs.surface.area(x)
 
 
 def random_state(hs, scale=1e-2, seed=0):
-    """Random, and with a surface law regular at the axis (u_r ~ r there):
-    the skin has lambda_theta^2 in it, and a random u_r of 1e-2 at r = 1e-3
-    would turn the hoop stretch negative."""
-    x = scale * np.random.default_rng(seed).standard_normal(hs.n_dofs)
-    if not hs.law.is_tension:
-        x[:hs.n_nodes] *= hs.X[0] / (1 + hs.X[0])
-    return x
+    return scale * np.random.default_rng(seed).standard_normal(hs.n_dofs)
 
 
 @pytest.mark.parametrize("scale", [1e-2, 0.2])  # small, and large strain (surface stretches 0.07 to ~800)
@@ -55,8 +40,7 @@ def test_tangent_is_residual_derivative_and_symmetric(any_halfspace):
     v = np.random.default_rng(2).standard_normal(hs.n_dofs)
     K = hs.tangent(x)
     errs = []
-    # the hoop terms of a surface law are stiff near the axis: smaller h
-    for h in (1e-4, 1e-5) if hs.law.is_tension else (1e-5, 1e-6):
+    for h in (1e-4, 1e-5):
         fd = (hs.residual(x + h * v) - hs.residual(x - h * v)) / (2 * h)
         errs.append(np.linalg.norm(fd - K @ v) / np.linalg.norm(K @ v))
     # central differences: error falls as h^2

@@ -35,7 +35,7 @@ def test_rolling_agrees_with_loading_below_the_equator(pair):
 def test_rolling_work_equals_stored_energy(pair):
     r = pair[0]
     sel = r.a_over_R > 0.05
-    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=1e-4)
+    np.testing.assert_allclose(r.Gamma_work[sel], r.Gamma[sel], rtol=1e-4)
 
 
 def test_rolling_at_large_s_is_liquid():

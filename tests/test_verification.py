@@ -45,8 +45,8 @@ def test_s0_reaches_a07_on_the_graded_mesh():
     assert r.failure is None and r.a_over_R.max() >= 0.7
     sel = past_seed(r)
     np.testing.assert_allclose(r.d_over_R[sel], jkr_depth_from_w(r.W_over_muR[sel]), rtol=0.02)
-    sel &= np.isfinite(r.gamma_work)  # checked at every 4th size (energy_check_every)
-    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
+    sel &= np.isfinite(r.Gamma_work)  # checked at every 4th size (energy_check_every)
+    np.testing.assert_allclose(r.Gamma_work[sel], r.Gamma[sel], rtol=5e-3)
     # Below r = 0.35 R the graded mesh is the uniform one: the same answers.
     u = march(0.0, 35.0)
     n = np.count_nonzero(u.a_over_R < 0.3)
@@ -86,9 +86,9 @@ def test_style_eq12_at_intermediate_s(s):
 @pytest.mark.parametrize("s", [0.0, 1.0, 10.0, 50.0])
 def test_energy_balance(s):
     r = march(s, 35.0 if s == 0 else 90.0)
-    sel = past_seed(r) & np.isfinite(r.gamma_work)  # every 4th size (energy_check_every)
+    sel = past_seed(r) & np.isfinite(r.Gamma_work)  # every 4th size (energy_check_every)
     assert sel.sum() >= 10
-    np.testing.assert_allclose(r.gamma_work[sel], r.gamma_energy[sel], rtol=5e-3)
+    np.testing.assert_allclose(r.Gamma_work[sel], r.Gamma[sel], rtol=5e-3)
 
 
 @pytest.mark.parametrize("s, a_check, phi_max", [(0.0, 0.4, 30.0), (10.0, 0.5, 33.0)])
@@ -106,16 +106,18 @@ def test_mesh_convergence(s, a_check, phi_max):
 def test_mesh_convergence_past_the_equator_at_s10():
     """Past the equator (rolling, the table's fine zone to 3.5 R): halving
     q - 1 from the default changes W/(mu R) at phi = 110 deg by less than 1%
-    (0.28% measured).  110 deg, not the issue's 120: the finer mesh's tip
-    folds at 114 deg (docs/past-equator-notes.md, 10.3); the pair q = 1.09 /
+    (0.28% measured).  110 deg, not 120: the finer mesh's tip
+    folds at 114 deg (research/past-equator-notes.md, 10.3); the pair q = 1.09 /
     1.18 gives 0.22% at 120 deg."""
     from scipy.interpolate import PchipInterpolator
 
     w = []
     for q in (MeshOptions().q, 1 + (MeshOptions().q - 1) / 2):
+        nodal_J = []
         r = run_march(10.0, 150.0, SolverOptions(mesh=MeshOptions(q=q, r_fine=3.5),
-                                                 growth="rolling"))
-        assert np.degrees(r.phi[-1]) > 112 and np.all(r.quality[:, 1] > 0)
+                                                 growth="rolling"),
+                      on_size=lambda hs, st, size: nodal_J.append(hs.bulk.min_nodal_jacobian(st.x)))
+        assert np.degrees(r.phi[-1]) > 112 and min(nodal_J) > 0
         ok = np.isfinite(r.G)
         w.append(float(PchipInterpolator(np.degrees(r.phi[ok]), r.G[ok])(110.0)))
     assert abs(w[1] / w[0] - 1) < 0.01

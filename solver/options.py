@@ -1,0 +1,120 @@
+"""The options of one march, and the checks of a march's inputs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+from . import retired
+from .mesh import MeshOptions
+
+MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
+MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
+AUTO_ROLLING_FROM_S = 2.0  # growth 'auto': rolling from this s up, loading below
+S_MAX = 1000.0
+
+
+# How the contact grows from the seed: the paper's 'loading' (pushed in, and
+# unloaded at every contact size), 'rolling' (at zero load, the gel rolled
+# onto the sphere node by node) or 'auto' (rolling from AUTO_ROLLING_FROM_S up).
+GROWTH = ("loading", "rolling", "auto")
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Options of one march; the defaults are the mesh-converged ones.
+
+    Parameters
+    ----------
+    mesh : MeshOptions
+        The graded mesh.
+    a_seed : float
+        Surface nodes within r <= a_seed R start bonded on the sphere at their
+        own radius (linear theory of an incompressible solid: no radial
+        displacement); 0 starts from the single node on the axis.
+    unload_samples : int
+        Interior points solved on each unloading curve; the unloading work is
+        integrated by Simpson's rule over them.  0 uses Hermite's rule on the
+        end values and slopes (about 1% off at large contacts).  Growth
+        'rolling' integrates the rolling work over as many points.
+    xtol : float
+        Newton stops when its step is below xtol (in units of R).  Near
+        equilibrium the energy is stationary, so Gamma and G carry its square.
+    max_newton : int
+        Newton iterations per solve before it counts as failed.
+    profile_radius : float
+        Surface profiles are kept for r <= profile_radius R.
+    linear_solver : {'auto', 'pardiso', 'superlu'}
+        'auto' takes MKL PARDISO when the extra 'fast' is installed, else
+        SuperLU; the results agree to round-off.
+    growth : {'loading', 'rolling', 'auto'}
+        How the contact grows (GROWTH).  'loading' cannot pass the equator;
+        'rolling' reaches past it; 'auto' rolls from s = 2 up.
+    record_every : int
+        Growth 'loading' (and auto's loading marches): unload and record a
+        contact size at every n-th surface vertex only.  The contact still
+        grows node by node; G comes from a local fit over 7 recorded sizes.
+    energy_check_every : int
+        Growth 'loading': sample the unloading curve (for Gamma_work, the
+        energy check) at every n-th recorded size only; the others carry
+        Gamma_work = NaN.  The states, G and d do not depend on it.
+    """
+
+    mesh: MeshOptions = MeshOptions()
+    a_seed: float = 0.01
+    unload_samples: int = 3
+    xtol: float = 1e-8
+    max_newton: int = 25
+    profile_radius: float = 4.0
+    linear_solver: str = "auto"
+    growth: str = "loading"
+    record_every: int = 1
+    energy_check_every: int = 4
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["mesh"] = self.mesh.as_dict()
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SolverOptions":
+        """Options from as_dict's output, including the files written before
+        the experiment switches left the product: those switches are accepted
+        at the values that left the march unchanged, refused otherwise."""
+        d = retired.drop(d, retired.SOLVER, "solver")
+        mesh = MeshOptions.from_dict(d.pop("mesh", {}))
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise ValueError(f"unknown solver options {unknown}")
+        return cls(mesh=mesh, **d)
+
+
+def validate(s: float, phi_max_deg: float, growth: str = "loading") -> None:
+    """Refuse an s or contact angle the march cannot take, saying why."""
+    if growth not in GROWTH:
+        raise ValueError(f"growth must be one of {GROWTH}, got {growth!r}")
+    if not math.isfinite(s) or s < 0:
+        raise ValueError(f"s = sigma/(mu R) must be a finite number >= 0, got {s}")
+    if s > S_MAX:
+        raise ValueError(f"s = {s} is beyond the supported range [0, {S_MAX:g}]")
+    top = MAX_PHI_DEG if growth == "loading" else MAX_PHI_ROLLING_DEG
+    if not math.isfinite(phi_max_deg) or not 0 < phi_max_deg <= top:
+        hint = " (a/R <= 1; growth 'rolling' reaches past the equator)" if growth == "loading" else ""
+        raise ValueError(f"largest contact angle phi must be in (0, {top:g}] degrees{hint}, "
+                         f"got {phi_max_deg}")
+
+
+def check(options: SolverOptions) -> None:
+    """Refuse option values no march can run with."""
+    if not (isinstance(options.record_every, int) and options.record_every >= 1):
+        raise ValueError(f"record_every must be an integer >= 1, got {options.record_every!r}")
+    if not (isinstance(options.energy_check_every, int) and options.energy_check_every >= 1):
+        raise ValueError("energy_check_every must be an integer >= 1, "
+                         f"got {options.energy_check_every!r}")
+    if options.record_every != 1 and options.growth == "rolling":
+        # rolling records every edge: its cost is the roll, not an unloading
+        # ('auto' applies record_every to its loading marches)
+        raise ValueError("record_every applies to growth 'loading' (and auto's loading) only")
+    if options.a_seed >= 0.5:
+        raise ValueError("a_seed must be < 0.5 R")

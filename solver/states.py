@@ -1,0 +1,101 @@
+"""The deformed gel of a march's contact sizes, as mesh files for ParaView.
+
+One file per recorded contact size (meshio: VTU or XDMF), the P2 mesh in
+the current configuration (r, z in units of R) with its fields at the nodes:
+
+    displacement   (u_r, u_z) over R
+    q_over_mu      the pressure unknown relative to the stress-free state,
+                   q = p - mu, over mu (P1: at the mid-side nodes the mean of
+                   the edge's ends)
+    J              volume ratio det(F), the mean over the cells at a node
+    stretch_s      stretch of the free surface along it (1 off the surface)
+    stretch_theta  hoop stretch x_r / X_r (1 on the axis)
+
+and a ParaView collection (states.pvd) that orders the files by contact
+angle phi.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .halfspace import HalfSpace
+from .records import ContactSize
+
+FORMATS = {"vtu": ".vtu", "xdmf": ".xdmf"}
+
+
+def deformed_mesh(hs: HalfSpace, x: np.ndarray):
+    """The state `x` of `hs` as a meshio.Mesh (triangle6 cells, current
+    configuration, the fields of the module docstring)."""
+    import meshio
+
+    n = hs.n_nodes
+    u = np.column_stack([x[:n], x[n:2 * n]])
+    X = hs.X.T
+    cells = hs.bulk.ub.element_dofs.T  # skfem's P2 order matches triangle6's
+    q = np.empty(n)
+    nv = hs.bulk.n_vertices
+    q[:nv] = x[2 * n:2 * n + nv]
+    edges = hs.mesh.facets                     # the mid-side nodes follow the vertices
+    q[nv:] = 0.5 * (q[edges[0]] + q[edges[1]])
+    J_cells = hs.bulk.nodal_volume_ratio(x)   # (E, 6)
+    J = np.bincount(cells.ravel(), J_cells.ravel(), minlength=n) \
+        / np.bincount(cells.ravel(), minlength=n)
+    stretch_theta = np.where(X[:, 0] > 0, 1 + u[:, 0] / np.where(X[:, 0] > 0, X[:, 0], 1), 1.0)
+    return meshio.Mesh(points=X + u, cells=[("triangle6", cells)],
+                       point_data={"displacement": u, "q_over_mu": q, "J": J,
+                                   "stretch_s": surface_stretch(hs, x),
+                                   "stretch_theta": stretch_theta})
+
+
+def surface_stretch(hs: HalfSpace, x: np.ndarray) -> np.ndarray:
+    """lambda_s = |x'| / |X'| at the free surface's nodes (1 elsewhere),
+    vertices shared by two edges taking their mean."""
+    sf = hs.surface
+    pos = sf.positions(x)                              # (Ne, 3, 2)
+    xi_nodes = np.array([0.0, 0.5, 1.0])
+    dn = np.array([4 * xi_nodes - 3, 4 - 8 * xi_nodes, 4 * xi_nodes - 1])  # N'_a at the nodes
+    t = np.einsum("ab,eac->ebc", dn, pos)
+    T = np.einsum("ab,eac->ebc", dn, sf.X)
+    lam = np.linalg.norm(t, axis=2) / np.linalg.norm(T, axis=2)   # (Ne, 3)
+    total = np.bincount(sf.edge_nodes.ravel(), lam.ravel(), minlength=hs.n_nodes)
+    count = np.bincount(sf.edge_nodes.ravel(), minlength=hs.n_nodes)
+    out = np.ones(hs.n_nodes)
+    on = count > 0
+    out[on] = total[on] / count[on]
+    return out
+
+
+class StateWriter:
+    """An on_size hook for run_march that writes every recorded contact
+    size's deformed mesh into `directory` (created), as size_NNN.vtu (or
+    .xdmf) with a states.pvd collection indexed by the contact angle."""
+
+    def __init__(self, directory, fmt: str = "vtu"):
+        if fmt not in FORMATS:
+            raise ValueError(f"state format must be one of {sorted(FORMATS)}, got {fmt!r}")
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.suffix = FORMATS[fmt]
+        self.written: list[tuple[float, Path]] = []
+
+    def __call__(self, hs: HalfSpace, state, size: ContactSize) -> None:
+        import meshio
+
+        path = self.directory / f"size_{len(self.written):03d}{self.suffix}"
+        mesh = deformed_mesh(hs, state.x)
+        mesh.field_data = {}
+        meshio.write(path, mesh)
+        self.written.append((float(np.degrees(size.phi)), path))
+        self._write_collection()
+
+    def _write_collection(self) -> None:
+        # ParaView's collection format: one DataSet per file, timestep = phi in degrees.
+        lines = ['<?xml version="1.0"?>',
+                 '<VTKFile type="Collection" version="0.1">', "  <Collection>"]
+        lines += [f'    <DataSet timestep="{phi:.6g}" file="{p.name}"/>' for phi, p in self.written]
+        lines += ["  </Collection>", "</VTKFile>", ""]
+        (self.directory / "states.pvd").write_text("\n".join(lines))
