@@ -1,6 +1,8 @@
 # contactst make targets.
 #   make test      fast tests            make slow     verification marches (tens of minutes)
-#   make table     the shipped table     make figures  the paper's figures from it
+#   make table     the shipped table (a full sweep, minutes; only on request)
+#   make figures   the paper's figures from the shipped table (seconds; never remakes it)
+#   make query-grid  the query's grid file beside the table, from the table as it is
 #   make bench     march benchmark       make bench-sweep / bench-query
 #   make bench-profile  the march before/after, with its figure
 #   make bench-peer  the flat punch against NGSolve (needs the bench extra)
@@ -10,12 +12,11 @@ JOBS ?= -1
 
 TABLE := data/contactst-table.h5
 TABLE_CSV := data/contactst-table.csv
+TABLE_GRID := data/contactst-table.grid.npz
 TABLE_WORK := data/.contactst-table.work.h5
-# What the table's numbers depend on: the solver, the sweep and the theory.
-TABLE_SOURCES := $(wildcard solver/*.py sweep/*.py theory/*.py)
-FIGURES := $(addprefix docs/figures/,fig3a.png fig3b.png fig4a.png fig4bcd.png fig6.png regimes.png equator.png liquid.png)
 
-.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check figures
+.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check \
+	query-grid figures
 
 install:
 	$(PYTHON) -m pip install -e '.[test,plot]'
@@ -49,16 +50,25 @@ bench-query:
 bench-peer:
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PYTHON) benchmarks/peer/punch.py --profile --out benchmarks/peer/punch-result.json
 
-table: $(TABLE) $(TABLE_CSV)
-
-# The sweep works in a side file (a killed make resumes it) that replaces the
-# table only when the sweep has run to the end; exit status 1 (some march
-# stopped before a/R = 1, recorded in the file) still makes a table.
-$(TABLE): $(TABLE_SOURCES)
+# The table is made only when asked for: `make table` always runs the sweep
+# (no file depends on the table, so no other target remakes it, whatever
+# the files' times after a clone).  The sweep works in a side file (a killed
+# make resumes it) that replaces the table only when the sweep has run to
+# the end; exit status 1 (some march stopped before a/R = 1, recorded in the
+# file) still makes a table.  Then its CSV export and the query's grid file.
+table:
 	@t0=$$(date +%s); \
 	OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset published -o $(TABLE_WORK) --jobs $(JOBS); \
 	rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
-	mv $(TABLE_WORK) $@ && echo "make table: $$(( $$(date +%s) - t0 )) s wall"
+	mv $(TABLE_WORK) $(TABLE) && echo "make table: $$(( $$(date +%s) - t0 )) s wall"
+	$(CONTACTST) export $(TABLE) -o $(TABLE_CSV)
+	$(MAKE) query-grid
+
+# The query's interpolation grid of the table as it is (seconds): the first
+# query after an install reads it instead of building it.  Byte for byte the
+# same file for the same table and code.
+query-grid:
+	$(PYTHON) -m contactst._query.cache $(TABLE) -o $(TABLE_GRID)
 
 # Recompute the published table from scratch (resumable side file) and
 # compare it with the shipped one, march by march, to solver tolerance.
@@ -70,11 +80,8 @@ table-check:
 	echo "make table-check: sweep $$(( $$(date +%s) - t0 )) s wall"; \
 	$(PYTHON) benchmarks/compare_tables.py $(TABLE) $(TABLE_CHECK)
 
-$(TABLE_CSV): $(TABLE)
-	$(CONTACTST) export $< -o $@
-
-figures: $(FIGURES)
-
-$(FIGURES) &: $(TABLE) figures/paper.py
+# From the shipped table as it is; the PNGs carry no version metadata, so
+# the same table and code give the committed bytes.
+figures:
 	@t0=$$(date +%s); $(CONTACTST) figures --table $(TABLE) --out docs/figures && \
 	echo "make figures: $$(( $$(date +%s) - t0 )) s wall"

@@ -6,11 +6,15 @@ import contextlib
 import json
 import math
 import sys
+from enum import Enum
 from pathlib import Path
+from typing import Annotated, Optional
 
 import typer
 
 from .app import app
+
+FIELDS = ("W", "sigma", "mu", "R")
 
 COLUMNS = ("d", "a", "d_over_R", "a_over_R", "phi_deg", "W_over_muR", "W_over_sigma", "s", "regime",
            "surface_share", "source", "error")
@@ -23,28 +27,42 @@ HEADER_ALIASES = {
 }
 
 
+class BatchFormat(str, Enum):
+    """Output format of --batch."""
+
+    csv = "csv"
+    jsonl = "jsonl"
+
+
 @app.command()
 def query(
-    W: float = typer.Option(None, "--work-of-adhesion", "-W", help="Work of adhesion W, N/m (J/m^2)."),
-    sigma: float = typer.Option(None, "--surface-tension", "--sigma",
-                                help="Surface tension of the solid sigma, N/m (0 allowed)."),
-    mu: float = typer.Option(None, "--shear-modulus", "--mu", help="Shear modulus mu, Pa."),
-    E: float = typer.Option(None, "--youngs-modulus", "-E",
-                            help="Young's modulus E, Pa (incompressible: mu = E/3)."),
-    R: float = typer.Option(None, "--radius", "-R", help="Sphere radius R, m."),
-    table: Path = typer.Option(None, "--table", help="Sweep file to query (default: the shipped table)."),
-    batch: str = typer.Option(None, "--batch",
-                              help="CSV file with a header naming W, sigma, mu or E, R (SI); "
-                                   "'-' reads stdin. One output row per input row."),
-    output: Path = typer.Option(None, "--output", "-o", help="Write the batch results here (default: stdout)."),
-    fmt: str = typer.Option("csv", "--format", help="Batch output: 'csv' or 'jsonl'."),
-    as_json: bool = typer.Option(False, "--json", help="One JSON object (single query)."),
-    theory: bool = typer.Option(False, "--theory",
-                                help="Also print JKR, the liquid limit and eqs (12)-(13) for the "
-                                     "same inputs, with their error against the FE answer."),
-    extrapolate: bool = typer.Option(False, "--extrapolate",
-                                     help="Outside the table, answer with eqs (12)-(13) (exact in "
-                                          "the JKR and liquid limits) and say so, instead of failing."),
+    W: Annotated[Optional[float], typer.Option(
+        "--work-of-adhesion", "-W", help="Work of adhesion W, N/m (J/m^2).")] = None,
+    sigma: Annotated[Optional[float], typer.Option(
+        "--surface-tension", "--sigma",
+        help="Surface tension of the solid sigma, N/m (0 allowed).")] = None,
+    mu: Annotated[Optional[float], typer.Option(
+        "--shear-modulus", "--mu", help="Shear modulus mu, Pa.")] = None,
+    E: Annotated[Optional[float], typer.Option(
+        "--youngs-modulus", "-E", help="Young's modulus E, Pa (incompressible: mu = E/3).")] = None,
+    R: Annotated[Optional[float], typer.Option("--radius", "-R", help="Sphere radius R, m.")] = None,
+    table: Annotated[Optional[Path], typer.Option(
+        "--table", help="Sweep file to query (default: the shipped table).")] = None,
+    batch: Annotated[Optional[str], typer.Option(
+        "--batch", help="CSV file with a header naming W, sigma, mu or E, R (SI); "
+                        "'-' reads stdin. One output row per input row.")] = None,
+    output: Annotated[Optional[Path], typer.Option(
+        "--output", "-o", help="Write the batch results here (default: stdout).")] = None,
+    fmt: Annotated[BatchFormat, typer.Option("--format", help="Batch output format.")]
+        = BatchFormat.csv,
+    as_json: Annotated[bool, typer.Option("--json", help="One JSON object (single query).")]
+        = False,
+    theory: Annotated[bool, typer.Option(
+        "--theory", help="Also print JKR, the liquid limit and eqs (12)-(13) for the same "
+                         "inputs, with their error against the FE answer.")] = False,
+    extrapolate: Annotated[bool, typer.Option(
+        "--extrapolate", help="Outside the table, answer with eqs (12)-(13) (exact in the JKR "
+                              "and liquid limits) and say so, instead of failing.")] = False,
 ) -> None:
     """Depth d and contact radius a of a rigid sphere adhering to a soft solid.
 
@@ -52,28 +70,24 @@ def query(
     s = sigma/(mu R) and W/(mu R).  Exit status: 0 answered; 1 outside the
     table (the message names the limit and the nearest valid value) or, in
     batch mode, some rows failed; 2 bad input."""
-    from contactst._query.answer import FIELDS, answer, check_value
-    from contactst._query.cache import load_interpolant
-    from contactst._query.table import shipped_table
+    from contactst._query import Table
 
-    table_path = table if table is not None else shipped_table()
     try:
         if batch is not None:
             if any(v is not None for v in (W, sigma, mu, E, R)) or as_json:
                 raise ValueError("--batch takes its inputs from the file: drop the single-query "
                                  "options (and --json; use --format jsonl)")
-            if fmt not in ("csv", "jsonl"):
-                raise ValueError(f"--format must be 'csv' or 'jsonl', got {fmt!r}")
             header, rows, inputs, errors = _read_batch(batch)
         else:
-            values = _single_inputs(W, sigma, mu, E, R, check_value)
-        interp = load_interpolant(table_path)
+            _check_single(W, sigma, mu, E, R)
+        tab = Table(table)
+        if batch is None:
+            res = tab.query(W, sigma, R, mu=mu, E=E, extrapolate=extrapolate, outside="mask")
     except ValueError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
 
     if batch is None:
-        res = answer(*(values[k] for k in FIELDS), interp, extrapolate=extrapolate)
         row = {k: v[0] for k, v in _columns(res).items()}
         if theory and row["W_over_muR"] is not None:
             from contactst._query.theories import closed_forms
@@ -83,9 +97,11 @@ def query(
         if as_json:
             typer.echo(json.dumps(row))
         else:
-            typer.echo(_human(row, values, E is not None, table_path))
+            typer.echo(_human(row, res, E is not None, tab.path))
         if row["error"]:
             if not as_json:
+                # the answer's lines first, whole, then the error on a line of its own
+                sys.stdout.flush()
                 typer.echo(f"error: {row['error']}", err=True)
             raise typer.Exit(1)
         return
@@ -95,8 +111,8 @@ def query(
     # Rows that failed to parse get placeholder inputs (their answers are dropped).
     bad = np.array([e is not None for e in errors], dtype=bool)
     arr = {k: np.where(bad, 1.0, inputs[k]) for k in FIELDS}
-    res = _columns(answer(arr["W"], arr["sigma"], arr["mu"], arr["R"], interp,
-                          extrapolate=extrapolate))
+    res = _columns(tab.query(arr["W"], arr["sigma"], arr["R"], mu=arr["mu"],
+                             extrapolate=extrapolate, outside="mask"))
     for i, err in enumerate(errors):
         if err is not None:
             for k in COLUMNS:
@@ -109,7 +125,7 @@ def query(
         typer.echo(f"error: cannot write {output}: {err.strerror}", err=True)
         raise typer.Exit(2)
     try:
-        _write_batch(header, rows, res, stream, fmt)
+        _write_batch(header, rows, res, stream, fmt.value)
     finally:
         if output:
             stream.close()
@@ -118,7 +134,8 @@ def query(
         raise typer.Exit(1)
 
 
-def _single_inputs(W, sigma, mu, E, R, check_value) -> dict:
+def _check_single(W, sigma, mu, E, R) -> None:
+    """The options a single query needs (the values are checked by the query)."""
     missing = [name for name, v in (("--work-of-adhesion", W), ("--surface-tension", sigma),
                                     ("--radius", R)) if v is None]
     if mu is None and E is None:
@@ -127,10 +144,6 @@ def _single_inputs(W, sigma, mu, E, R, check_value) -> dict:
         raise ValueError("missing " + ", ".join(missing))
     if mu is not None and E is not None:
         raise ValueError("give --shear-modulus or --youngs-modulus, not both")
-    for field, v in (("W", W), ("sigma", sigma), ("mu", mu), ("E", E), ("R", R)):
-        if v is not None and (msg := check_value(field, v)):
-            raise ValueError(msg)
-    return {"W": W, "sigma": sigma, "mu": mu if mu is not None else E / 3.0, "R": R}
 
 
 def _read_batch(source: str):
@@ -195,18 +208,26 @@ def _map_header(header: list[str]) -> dict:
     return found
 
 
-def _columns(res: dict) -> dict:
-    """The answer's arrays as lists, NaN and inf as None (JSON null, empty CSV)."""
+def _columns(res) -> dict:
+    """A QueryResult as lists by output column, NaN and inf as None (JSON
+    null, empty CSV); source 'table' or 'eqs 12-13 (extrapolated)', error
+    the reason (None where answered)."""
     import numpy as np
 
+    valid = np.atleast_1d(res.valid)
+    n = valid.size
+    cols = {"d": res.d, "a": res.a, "d_over_R": res.d_over_R, "a_over_R": res.a_over_R,
+            "phi_deg": res.phi, "W_over_muR": res.W_over_muR, "W_over_sigma": res.W_over_sigma,
+            "s": res.s, "surface_share": res.surface_share}
     out = {}
-    for k in COLUMNS:
-        v = res[k]
-        lst = np.atleast_1d(v).tolist()
-        if np.asarray(v).dtype.kind == "f":
-            lst = [x if math.isfinite(x) else None for x in lst]
-        out[k] = lst
-    return out
+    for k, v in cols.items():
+        out[k] = [x if math.isfinite(x) else None for x in np.atleast_1d(v).astype(float).tolist()]
+    out["regime"] = [r if ok else None for r, ok in zip(np.atleast_1d(res.regime).tolist(), valid)]
+    out["source"] = [None if not ok else ("eqs 12-13 (extrapolated)" if ex else "table")
+                     for ok, ex in zip(valid, np.atleast_1d(res.extrapolated))]
+    out["error"] = [None if ok else r for r, ok in zip(np.atleast_1d(res.reason).tolist(), valid)]
+    assert all(len(v) == n for v in out.values())
+    return {k: out[k] for k in COLUMNS}
 
 
 def _write_batch(header: list[str], rows: list[list[str]], res: dict, stream, fmt: str) -> None:
@@ -232,7 +253,8 @@ def _write_batch(header: list[str], rows: list[list[str]], res: dict, stream, fm
                             for c in out_cols])
 
 
-def _human(row: dict, values: dict, from_E: bool, table_path) -> str:
+def _human(row: dict, res, from_E: bool, table_path) -> str:
+    values = {"W": res.W, "sigma": res.sigma, "mu": res.mu, "R": res.R}
     mu = values["mu"]
     ws = "inf (sigma = 0)" if row["W_over_sigma"] is None else f"{row['W_over_sigma']:.4g}"
     lines = [

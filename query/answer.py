@@ -13,7 +13,12 @@ from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Inte
 FIELDS = ("W", "sigma", "mu", "R")
 FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
                "mu": "shear modulus mu", "E": "Young's modulus E", "R": "sphere radius R"}
-ENGULFED = 2.0  # liquid limit: no equilibrium with W/sigma >= 2 (the sphere is engulfed)
+# Engulfed: a depth of two radii puts the whole sphere below the far surface,
+# with no contact line left on it.  Eq (12)'s depth reaches it only where
+# elasticity no longer holds the sphere: in the liquid limit eq (12) is
+# d/R = W/sigma, and this is Young's bound W/sigma >= 2.
+ENGULFED_DEPTH = 2.0
+EXTRAPOLATE_HINT = "extrapolate to answer with eqs 12-13"
 
 
 def check_value(field: str, value: float) -> str | None:
@@ -39,9 +44,12 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
 
     Returns arrays d, a [m], d_over_R, a_over_R, phi_deg (the contact line's
     polar angle on the sphere, degrees), W_over_muR, W_over_sigma
-    (inf where sigma = 0), s, regime, source ('table' or 'eqs 12-13') and
-    error (None or the message) per entry.  Inputs must already be valid
-    numbers (check_value)."""
+    (inf where sigma = 0), s, regime, source ('table' or 'eqs 12-13'),
+    limit (the interpolant's limit code, INSIDE where the table answers)
+    and error (None or the message) per entry.  Inputs must already be
+    valid numbers (check_value).  Outside the table with `extrapolate`,
+    eq (12) answers wherever its depth is short of engulfing the sphere
+    (d < 2R)."""
     W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
     with np.errstate(all="ignore"):
         X = W / (mu * R)
@@ -63,14 +71,18 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
         errors.flat[i] = _limit_message(int(code.flat[i]), float(nearest.flat[i]), float(X.flat[i]),
                                         float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp)
     # Inside the table the FE found the equilibrium (elasticity carries part
-    # of the energy, so W/sigma can exceed 2 at small s); only the closed
-    # forms outside it are refused past engulfment.
-    engulfed = (Y >= ENGULFED) & (sigma > 0) & ~unusable & (code != INSIDE)
+    # of the energy, so W/sigma can exceed 2 at small s).  Outside it eq (12)
+    # has a root for any W and s; only a root that sinks the sphere by its
+    # whole diameter is refused (ENGULFED_DEPTH).
+    with np.errstate(invalid="ignore"):
+        engulfed = (code != INSIDE) & ~unusable & (d >= ENGULFED_DEPTH)
     bad = (engulfed | ~np.isfinite(a)) & (errors == None)  # noqa: E711 - elementwise
     for i in np.flatnonzero(bad):
-        errors.flat[i] = (f"no equilibrium: W/sigma = {Y.flat[i]:.4g} >= 2, where a liquid would "
-                          "engulf the sphere" if engulfed.flat[i] else
-                          "no equilibrium contact found by eqs 12-13 here")
+        errors.flat[i] = (
+            f"no equilibrium contact: eq (12) puts the sphere's bottom d = "
+            f"{d.flat[i] * R.flat[i]:.4g} m below the far surface (d/R = {d.flat[i]:.4g} >= 2, "
+            f"W/sigma = {Y.flat[i]:.4g}): the gel would engulf the sphere"
+            if engulfed.flat[i] else "no equilibrium contact found by eqs 12-13 here")
     failed = errors != None  # noqa: E711
     d = np.where(failed, np.nan, d)
     a = np.where(failed, np.nan, a)
@@ -84,7 +96,7 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)
     return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "phi_deg": phi, "W_over_muR": X,
             "W_over_sigma": Y, "s": s, "surface_share": share, "regime": reg,
-            "source": np.where(failed, None, source), "error": errors}
+            "source": np.where(failed, None, source), "limit": code, "error": errors}
 
 
 def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: float,
@@ -93,11 +105,11 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
     if code == S_TOO_LARGE:
         return (f"s = sigma/(mu R) = {s:.4g} is beyond the table's largest s = {nearest:g}; "
                 f"the largest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
-                "(--extrapolate: eqs 12-13)")
+                f"({EXTRAPOLATE_HINT})")
     if code == S_TOO_SMALL:
         return (f"s = sigma/(mu R) = {s:.4g} is below the table's smallest s = {nearest:g}; "
                 f"the smallest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
-                "(--extrapolate: eqs 12-13)")
+                f"({EXTRAPOLATE_HINT})")
     j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
     if code == BEYOND_LARGEST:
         what = (f"contact beyond the largest computed at this s (the table holds contact "
@@ -108,4 +120,4 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
         what = (f"contact smaller than the smallest computed (about a/R = "
                 f"{g.march_a_lo[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
     return (f"W/(mu R) = {X:.4g}: {what}; the nearest valid W is {nearest * mu * R:.4g} N/m "
-            f"(W/(mu R) = {nearest:.4g}) (--extrapolate: eqs 12-13)")
+            f"(W/(mu R) = {nearest:.4g}) ({EXTRAPOLATE_HINT})")

@@ -1,36 +1,55 @@
-"""The query's interpolation grid, built once per table and kept on disk.
+"""The query's interpolation grid: shipped beside the table, or built once
+per table and kept on disk.
 
-Key: a content hash of the table file and of the code that builds the grid
-(the interpolant and the closed forms), so a changed table or a changed
-method never reads a stale grid.  Location:
-$CONTACTST_CACHE_DIR, else $XDG_CACHE_HOME/contactst, else
-~/.cache/contactst.  A cache that cannot be written is skipped (the grid is
-then built at every call, about a second)."""
+Building the grid (the thin-plate spline evaluated on GRID_U x GRID_V
+points, query/interpolant.py) takes seconds, so it is looked for first in a
+grid file beside the table (`<table>.grid.npz`: `make table` and `make
+query-grid` write data/contactst-table.grid.npz for the shipped table), then
+in the user's cache, and built only when neither matches.  Both are keyed by
+a content hash of the table file and of the code that builds the grid (the
+interpolant and the closed forms), so a changed table or a changed method
+never reads a stale grid.  The cache's location: $CONTACTST_CACHE_DIR, else
+$XDG_CACHE_HOME/contactst, else ~/.cache/contactst.  A cache that cannot be
+written is skipped (the grid is then built at every call).
+
+Run as a module it writes the grid file of a table:
+
+    python -m contactst._query.cache TABLE [-o GRID_FILE]
+"""
 
 from __future__ import annotations
 
+import hashlib
+import io
 import os
+import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
+from contactst.theory import closed_forms
+
+from . import interpolant
 from .interpolant import GRID_U, GRID_V, KAPPA, Grid, Interpolant, build_grid
 from .table import fingerprint, read_marches
 
 CACHE_VERSION = f"2-{GRID_U}x{GRID_V}-kappa={KAPPA:g}"
+GRID_SUFFIX = ".grid.npz"
 
 
-def _code_hash() -> str:
-    import hashlib
-
-    from contactst.theory import closed_forms
-
-    from . import interpolant
-
+def code_hash() -> str:
+    """Hash of the source of the code the grid's numbers depend on."""
     h = hashlib.sha256()
     for mod in (interpolant, closed_forms):
         h.update(Path(mod.__file__).read_bytes())
     return h.hexdigest()[:10]
+
+
+def grid_key(table: Path) -> str:
+    """What a stored grid must have been made from: the table's content hash,
+    the code's hash and the grid's layout."""
+    return f"{fingerprint(table)}-{code_hash()}-{CACHE_VERSION}"
 
 
 def cache_dir() -> Path:
@@ -40,32 +59,97 @@ def cache_dir() -> Path:
     return Path(base) / "contactst"
 
 
+def grid_file(table: Path) -> Path:
+    """Where a table's own grid file sits: beside it, `<name>.grid.npz`."""
+    table = Path(table)
+    return table.with_name(table.stem + GRID_SUFFIX)
+
+
 def load_interpolant(table: Path, use_cache: bool = True) -> Interpolant:
+    """The interpolant of a sweep file: from its grid file or the cache when
+    their key matches (`use_cache`), else built (and cached)."""
     table = Path(table)
     if not table.is_file():
         raise ValueError(f"table {table} does not exist")
-    key = f"{fingerprint(table)}-{_code_hash()}-{CACHE_VERSION}"
+    if not use_cache:
+        return Interpolant(build_grid(read_marches(table)))
+    key = grid_key(table)
     path = cache_dir() / f"grid-{key}.npz"
-    if use_cache and path.is_file():
-        try:
-            with np.load(path) as z:
-                return Interpolant(Grid(**{k: z[k] for k in Grid.__dataclass_fields__}))
-        except Exception:  # noqa: BLE001 - any unreadable cache (empty, truncated zip): rebuild
-            pass
+    for candidate in (grid_file(table), path):
+        grid = read_grid(candidate, key)
+        if grid is not None:
+            return Interpolant(grid)
     grid = build_grid(read_marches(table))
-    if use_cache:
-        _save(path, grid)
+    _save(path, grid, key)
     return Interpolant(grid)
 
 
-def _save(path: Path, grid: Grid) -> None:
+def read_grid(path: Path, key: str | None = None) -> Grid | None:
+    """The Grid stored at `path`, or None if there is none, it is unreadable
+    (empty, truncated) or it was made for another key."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if key is not None and ("key" not in z.files or str(z["key"]) != key):
+                return None
+            return Grid(**{k: z[k] for k in Grid.__dataclass_fields__})
+    except Exception:  # noqa: BLE001 - any unreadable file (empty, truncated zip): not used
+        return None
+
+
+def write_grid(path: Path, grid: Grid, key: str) -> None:
+    """The grid as an .npz file whose bytes depend only on its arrays and key
+    (stored entries, fixed timestamps, fixed order), so that writing the same
+    grid again leaves the file byte for byte as it was."""
+    arrays = grid.arrays() | {"key": np.array(key)}
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_STORED) as zf:
+        for name in sorted(arrays):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.asarray(arrays[name]), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, buf.getvalue())
+
+
+def write_grid_file(table: Path, out: Path | None = None) -> Path:
+    """Build a table's grid and write it beside the table (or to `out`)."""
+    table = Path(table)
+    out = Path(out) if out is not None else grid_file(table)
+    grid = build_grid(read_marches(table))
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    write_grid(tmp, grid, grid_key(table))
+    os.replace(tmp, out)
+    return out
+
+
+def _save(path: Path, grid: Grid, key: str) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **grid.arrays())
-            fh.flush()
-            os.fsync(fh.fileno())
+        write_grid(tmp, grid, key)
         os.replace(tmp, path)
     except OSError:
         pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m contactst._query.cache",
+                                 description="Write the query grid file of a sweep table.")
+    ap.add_argument("table", type=Path)
+    ap.add_argument("-o", "--out", type=Path, default=None,
+                    help="grid file (default: beside the table, <name>.grid.npz)")
+    args = ap.parse_args(argv)
+    try:
+        out = write_grid_file(args.table, args.out)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -43,22 +43,49 @@ def fingerprint(path: Path) -> str:
     return h.hexdigest()[:20]
 
 
-def stored_marches(path: Path, groups=("marches",), names=None) -> list[dict]:
-    """Every finished march (one with G) of the sweep file's `groups`, in
-    grid order, as a dict of its datasets (all, or only `names`) plus its
-    's' and 'group'.  A ValueError if the file is not a readable contactst
-    sweep file.  The one reader of march groups; h5py is imported here, not
-    at the top, so that a query starts fast."""
+def _open_sweep(path: Path):
+    """The sweep file open for reading (h5py.File), or a ValueError saying why not."""
     import h5py
 
     try:
         f = h5py.File(path, "r")
     except OSError as err:
         raise ValueError(f"{path} is not a readable HDF5 file ({err})") from None
+    if f.attrs.get("format") != "contactst-sweep":
+        f.close()
+        raise ValueError(f"{path} is not a contactst sweep file")
+    return f
+
+
+def _attr(value):
+    """An HDF5 attribute as a plain Python value (str, number, list)."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        return [_attr(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def provenance(path: Path) -> dict:
+    """The sweep file's own attributes (contactst version, git commit,
+    library versions, the sweep's specification, dates) as plain values."""
+    with _open_sweep(path) as f:
+        return {k: _attr(v) for k, v in f.attrs.items()}
+
+
+def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = False) -> list[dict]:
+    """Every finished march (one with G) of the sweep file's `groups`, in
+    grid order, as a dict of its datasets (all, or only `names`) plus its
+    's' and 'group' (and, with `attrs`, its group's attributes under
+    'attrs').  A ValueError if the file is not a readable contactst sweep
+    file.  The one reader of march groups; h5py is imported here, not at
+    the top, so that a query starts fast."""
+    import h5py
+
     out = []
-    with f:
-        if f.attrs.get("format") != "contactst-sweep":
-            raise ValueError(f"{path} is not a contactst sweep file")
+    with _open_sweep(path) as f:
         for group in groups:
             # groups in grid order: their names start with the grid index (as
             # sweep.grid.label_index reads them; not imported, because
@@ -68,7 +95,10 @@ def stored_marches(path: Path, groups=("marches",), names=None) -> list[dict]:
                 if "G" not in g:
                     continue  # a failed march: no rows
                 keys = [k for k in g if isinstance(g[k], h5py.Dataset)] if names is None else names
-                out.append({k: g[k][()] for k in keys} | {"s": float(g.attrs["s"]), "group": group})
+                m = {k: g[k][()] for k in keys} | {"s": float(g.attrs["s"]), "group": group}
+                if attrs:
+                    m["attrs"] = {k: _attr(v) for k, v in g.attrs.items()}
+                out.append(m)
     return out
 
 

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -187,10 +190,11 @@ def test_limits_are_named_with_the_nearest_valid_value(interp):
                               "--json", "--extrapolate"])
     row = json.loads(out.output)
     assert out.exit_code == 0 and "extrapolated" in row["source"] and row["d"] > 0
-    # W/sigma >= 2: a liquid engulfs the sphere, no equilibrium, even extrapolated
+    # s = 400, W/sigma = 2.5: close to the liquid, eq (12) sinks the sphere
+    # past its diameter (d/R = 2.49): engulfed, no equilibrium, even extrapolated
     out = runner.invoke(app, ["query", "-W", "0.1", "--sigma", "0.04", "--mu", "10", "-R", "1e-5",
                               "--extrapolate"])
-    assert out.exit_code == 1 and "no equilibrium" in out.output
+    assert out.exit_code == 1 and "no equilibrium" in out.output and "engulf" in out.output
 
 
 def test_batch_keeps_order_and_flags_bad_rows(tmp_path, interp):
@@ -247,24 +251,32 @@ def test_batch_header_must_name_the_inputs():
     assert out.exit_code == 2 and "sigma" in out.output and "mu or E" in out.output
 
 
-def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, tmp_path, monkeypatch):
+def test_cache_is_used_and_a_corrupt_cache_is_rebuilt(table, interp, tmp_path, monkeypatch):
+    """A table without a grid file beside it: the grid is built once, then
+    read from the cache; an unreadable cache file is rebuilt.  (The build
+    itself stands in with the fixture's grid: the test is about the cache.)"""
+    import shutil
+
     from contactst._query import cache
 
+    builds = []
+
+    def build(marches):
+        builds.append(len(marches))
+        return interp.grid
+
+    monkeypatch.setattr(cache, "build_grid", build)
     monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "c"))
+    table = Path(shutil.copy(table, tmp_path / "copy.h5"))  # no grid file beside it
     first = load_interpolant(table)
     (path,) = list((tmp_path / "c").glob("grid-*.npz"))
-    real_build = cache.build_grid
-
-    def must_not_build(*a, **k):
-        raise AssertionError("the grid was rebuilt although it is cached")
-
-    monkeypatch.setattr(cache, "build_grid", must_not_build)
-    second = load_interpolant(table)  # read from the cache, or this raises
+    second = load_interpolant(table)  # read from the cache
+    assert len(builds) == 1
     np.testing.assert_array_equal(first.grid.c_d, second.grid.c_d)
-    monkeypatch.setattr(cache, "build_grid", real_build)
-    for junk in (b"", b"garbage", path.read_bytes()[:100]):
+    for n, junk in enumerate((b"", b"garbage", path.read_bytes()[:100]), start=2):
         path.write_bytes(junk)
         third = load_interpolant(table)
+        assert len(builds) == n
         np.testing.assert_array_equal(first.grid.c_phi, third.grid.c_phi)
 
 
@@ -281,3 +293,208 @@ def test_theory_flag_sets_the_closed_forms_beside_the_answer():
     human = runner.invoke(app, ["query", "-W", "1e-5", "--sigma", "0", "--mu", "1e3", "-R", "1e-5",
                                 "--theory"])
     assert "JKR" in human.output and "%" in human.output
+
+
+# ---------------------------------------------------------------- extrapolation and engulfment
+
+def eq12_root(w, s):
+    """Eq (12), (16/sqrt 3) d^(3/2) + 2 pi s d - 2 pi w = 0, solved for d/R
+    by bracketing (independently of contactst.theory's Newton iteration)."""
+    from scipy.optimize import brentq
+
+    f = lambda d: 16 / np.sqrt(3) * d ** 1.5 + 2 * np.pi * s * d - 2 * np.pi * w  # noqa: E731
+    return brentq(f, 0.0, max(w / s if s > 0 else np.inf, 1.0) * 10, xtol=1e-14, rtol=1e-13)
+
+
+def test_extrapolation_where_elasticity_holds_the_sphere_answers_with_eq12():
+    """s = 0.1, W/(mu R) = 0.3 (W/sigma = 3, past the table's largest
+    contact there): a liquid would engulf the sphere, but elasticity holds
+    it, and eq (12) has its root at d/R = 0.30, well short of 2."""
+    from contactst._query import query
+
+    r = query(W=0.3, sigma=0.1, mu=1.0, R=1.0, extrapolate=True)
+    assert r.valid and r.extrapolated and "eqs (12)-(13)" in r.source
+    assert r.W_over_sigma == pytest.approx(3.0)
+    assert r.d_over_R == pytest.approx(eq12_root(0.3, 0.1), rel=1e-10)
+    assert 0 < r.a_over_R < 1 and r.d == pytest.approx(r.d_over_R * 1.0)
+    out = runner.invoke(app, ["query", "-W", "0.3", "--sigma", "0.1", "--mu", "1", "-R", "1",
+                              "--extrapolate", "--json"])
+    assert out.exit_code == 0, out.output
+    row = json.loads(out.output)
+    assert "extrapolated" in row["source"] and row["d_over_R"] == pytest.approx(r.d_over_R)
+    # without --extrapolate it is past the table's largest contact at s = 0.1
+    out = runner.invoke(app, ["query", "-W", "0.3", "--sigma", "0.1", "--mu", "1", "-R", "1"])
+    assert out.exit_code == 1 and "beyond the largest computed" in out.output
+
+
+def test_engulfment_bound_is_youngs_in_the_liquid_limit():
+    """Far into the liquid regime (s = 1e5) eq (12) is the liquid limit,
+    d/R = W/sigma, and the engulfment refusal falls at Young's bound
+    W/sigma = 2: answered at 1.98, refused at 2.02."""
+    from contactst._query import OutsideTableError, query
+
+    s = 1e5
+    r = query(W=np.array([1.98, 2.02]) * s, sigma=s, mu=1.0, R=1.0, extrapolate=True,
+              outside="mask")
+    assert r.valid.tolist() == [True, False]
+    assert r.d_over_R[0] == pytest.approx(1.98, rel=1e-3)  # liquid: d/R = W/sigma
+    assert "engulf" in r.reason[1] and " m " in r.reason[1]
+    with pytest.raises(OutsideTableError, match="engulf"):
+        query(W=2.02 * s, sigma=s, mu=1.0, R=1.0, extrapolate=True)
+
+
+# ---------------------------------------------------------------- the human output's lines
+
+def test_human_error_stands_on_its_own_line():
+    """The answer's lines, then 'error: ...' on a line of its own, in the
+    test runner and from the shell with stderr merged into stdout."""
+    args = ["query", "-W", "1.0", "--sigma", "0.01", "--mu", "1e3", "-R", "1e-5"]
+    out = runner.invoke(app, args)
+    assert out.exit_code == 1
+    assert out.stdout.endswith("\n") and out.stderr.startswith("error: ")
+    lines = out.output.splitlines()
+    assert lines[1].startswith("dimensionless:") and lines[1].endswith("W/sigma = 100")
+    assert lines[2].startswith("error: W/(mu R) = 100: contact beyond the largest computed")
+    shell = subprocess.run([sys.executable, "-m", "contactst.cli.main"] + args,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert shell.returncode == 1
+    lines = shell.stdout.splitlines()
+    assert lines[-2].endswith("W/sigma = 100") and lines[-1].startswith("error: W/(mu R) = 100")
+
+
+# ---------------------------------------------------------------- the Python API
+
+def test_api_answers_like_the_command_line():
+    from contactst._query import query
+
+    r = query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
+    out = runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04", "-E", "85e3", "-R",
+                              "10e-6", "--json"])
+    row = json.loads(out.output)
+    assert r.d == row["d"] and r.a == row["a"] and r.phi == row["phi_deg"]
+    assert r.regime == row["regime"] == "transition" and r.source.startswith("FE table ")
+    assert "d = 2.128e-06 m" in runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04",
+                                                     "-E", "85e3", "-R", "10e-6"]).output
+
+
+def test_api_scalars_in_scalars_out_and_arrays_broadcast():
+    from contactst._query import QueryResult, query
+
+    r = query(W=1e-3, sigma=0.0, mu=1e5, R=1e-5)
+    assert isinstance(r, QueryResult)
+    assert all(type(getattr(r, k)) is float for k in ("d", "a", "phi", "s", "W_over_muR"))
+    assert type(r.regime) is str and type(r.valid) is bool and type(r.source) is str
+    assert r.W_over_sigma == math.inf and r.s == 0 and r.E == pytest.approx(3e5)
+    with pytest.raises(AttributeError):  # frozen
+        r.d = 1.0
+    R = np.array([[3e-6], [10e-6], [30e-6]])
+    W = np.array([0.02, 0.05])
+    many = query(W=W, sigma=0.04, E=85e3, R=R)
+    assert many.d.shape == many.regime.shape == many.valid.shape == (3, 2)
+    assert many.W.shape == (3, 2) and np.all(many.valid)
+    one = query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
+    assert many.d[1, 1] == pytest.approx(one.d, rel=1e-14)  # SIMD may round the last bit
+    # E = 3 mu, incompressible
+    assert query(W=0.05, sigma=0.04, mu=85e3 / 3, R=10e-6).d == pytest.approx(one.d, rel=1e-14)
+
+
+def test_api_jkr_limit_at_sigma_zero():
+    """s = 0, small contacts: JKR (eq 1-2) within the tolerances of the
+    interpolant's own test (0.5% in a, 2% in d)."""
+    from contactst._query import query
+
+    mu, R = 1e5, 1e-5
+    w = np.geomspace(1e-5, 1e-3, 7)
+    r = query(W=w * mu * R, sigma=0.0, mu=mu, R=R)
+    np.testing.assert_allclose(r.a / R, jkr_contact_radius(w), rtol=0.005)
+    np.testing.assert_allclose(r.d / R, jkr_depth_from_w(w), rtol=0.02)
+    assert set(r.regime.tolist()) == {"elasticity-dominated"}
+
+
+def test_api_outside_raises_or_masks():
+    from contactst._query import OutsideTableError, query
+
+    with pytest.raises(OutsideTableError) as exc:
+        query(W=1e-3, sigma=2.0, mu=1e3, R=1e-5)  # s = 200 > the table's 100
+    assert isinstance(exc.value, ValueError)
+    msg = str(exc.value)
+    assert "largest s = 100" in msg and "N/m" in msg
+    r = query(W=np.array([1e-3, 1.0]), sigma=0.01, mu=1e3, R=1e-5, outside="mask")
+    assert r.valid.tolist() == [True, False] and r.valid.dtype == bool
+    assert np.isfinite(r.d[0]) and np.isnan(r.d[1]) and np.isnan(r.phi[1])
+    assert r.reason[0] == "" and "beyond the largest computed" in r.reason[1]
+    assert r.regime[1] == "" and r.reason.dtype.kind == "U"
+    with pytest.raises(OutsideTableError, match=r"query 1 \(flat index\) of 2"):
+        query(W=np.array([1e-3, 1.0]), sigma=0.01, mu=1e3, R=1e-5)
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(W=-1.0, sigma=0.04, mu=1e3, R=1e-5), "work of adhesion W must be > 0 N/m"),
+    (dict(W=0.05, sigma=np.array([0.04, -0.1]), mu=1e3, R=1e-5), "surface tension sigma must be >= 0"),
+    (dict(W=0.05, sigma=0.04, mu=1e3, R=np.nan), "sphere radius R must be a finite number"),
+    (dict(W=0.05, sigma=0.04, E=0.0, R=1e-5), "Young's modulus E must be > 0 Pa"),
+    (dict(W=0.05, sigma=0.04, R=1e-5), "one of them"),
+    (dict(W=0.05, sigma=0.04, mu=1e3, E=3e3, R=1e-5), "not both"),
+    (dict(W="abc", sigma=0.04, mu=1e3, R=1e-5), "must be a number"),
+])
+def test_api_bad_input_names_the_field(kw, message):
+    from contactst._query import OutsideTableError, query
+
+    with pytest.raises(ValueError, match=message) as exc:
+        query(**kw)
+    assert not isinstance(exc.value, OutsideTableError)
+    with pytest.raises(ValueError, match="outside must be"):
+        query(W=0.05, sigma=0.04, mu=1e3, R=1e-5, outside="ignore")
+
+
+def test_table_exposes_its_marches_and_provenance(table):
+    from contactst._query import Table
+
+    t = Table()
+    assert t.path == table and Table(table).path == table
+    m = read_marches(table)
+    np.testing.assert_array_equal(t.s, np.unique(m.s))
+    assert len(t.marches) == t.s.size and sum(len(x) for x in t.marches) >= len(m)
+    first = t.marches[0]
+    assert first.s == 0.0 and first.phi.shape == first.d_over_R.shape == first.W_over_muR.shape
+    assert first.status in ("complete", "partial") and "solver_options" in first.attrs
+    assert len(t.holdout) >= 5
+    assert t.provenance["format"] == "contactst-sweep" and "git_commit" in t.provenance
+    assert t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6).d == pytest.approx(2.128e-6, rel=1e-3)
+    with pytest.raises(ValueError, match="does not exist"):
+        Table("no-such-table.h5")
+
+
+# ---------------------------------------------------------------- the shipped grid file
+
+def test_shipped_grid_file_is_current_and_read_without_building(table, interp, monkeypatch,
+                                                                tmp_path):
+    """The grid file beside the shipped table matches the table and the code
+    (else: make query-grid), holds what a build from the table gives, and is
+    what the first query after an install reads: nothing is built."""
+    from contactst._query import cache
+
+    key = cache.grid_key(table)
+    shipped = cache.read_grid(cache.grid_file(table), key)
+    assert shipped is not None, "data/contactst-table.grid.npz is stale or missing: make query-grid"
+    for k in shipped.__dataclass_fields__:
+        np.testing.assert_allclose(getattr(shipped, k), getattr(interp.grid, k), rtol=1e-12,
+                                   atol=1e-14, err_msg=k)
+
+    def must_not_build(*a, **k):
+        raise AssertionError("the grid was built although the table's grid file matches")
+
+    monkeypatch.setattr(cache, "build_grid", must_not_build)
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "empty"))
+    load_interpolant(table)
+    assert not (tmp_path / "empty").exists()
+
+
+def test_grid_file_bytes_depend_only_on_the_grid(interp, tmp_path):
+    from contactst._query import cache
+
+    a, b = tmp_path / "a.npz", tmp_path / "b.npz"
+    cache.write_grid(a, interp.grid, "key")
+    cache.write_grid(b, interp.grid, "key")
+    assert a.read_bytes() == b.read_bytes()
+    assert cache.read_grid(a, "other key") is None and cache.read_grid(a, "key") is not None

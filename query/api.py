@@ -1,0 +1,381 @@
+"""The read side as a Python API: `query` and `Table`.
+
+A query takes SI inputs, W (J/m^2 = N/m), sigma (N/m), R (m) and mu or E
+(Pa; the gel is incompressible, E = 3 mu), forms W/(mu R) and s =
+sigma/(mu R), and reads d/R and the contact line's polar angle off the FE
+table's interpolant (query/interpolant.py); a/R = sin phi.  Scalars or numpy
+arrays, broadcast against each other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from .answer import FIELD_NAMES, answer, check_column, check_value
+from .cache import load_interpolant
+from .interpolant import INSIDE, Interpolant
+from .table import provenance, shipped_table, stored_marches
+
+EXTRAPOLATED = "eqs (12)-(13) (Style et al.'s approximation, extrapolated outside the table)"
+OUTSIDE_CHOICES = ("raise", "mask")
+
+
+class OutsideTableError(ValueError):
+    """A query the table has no answer for: past one of its limits (the
+    message names the limit, the nearest valid value and its unit) or, with
+    extrapolation, where eq (12) finds no contact short of engulfment.
+
+    Attributes: `reasons`, the message of every such query (flat order), and
+    `index`, the flat index of the first."""
+
+    def __init__(self, message: str, reasons: tuple = (), index: int = 0):
+        super().__init__(message)
+        self.reasons = tuple(reasons)
+        self.index = index
+
+
+@dataclass(frozen=True)
+class QueryResult:
+    """The answer to a query, one value per query (scalars for scalar
+    inputs, arrays of the broadcast shape otherwise).
+
+    Lengths in metres, angles in degrees; the rest is dimensionless.
+    Unanswered queries (only with ``outside="mask"``) have NaN lengths and
+    angles, ``valid`` False, an empty ``regime`` and their reason in
+    ``reason``.
+
+    Attributes
+    ----------
+    d : float or ndarray
+        Depth of the sphere's lowest point below the far-field surface, m.
+    a : float or ndarray
+        Contact radius, m.
+    phi : float or ndarray
+        Polar angle of the contact line on the sphere, degrees (0 at the
+        sphere's bottom, 90 at its equator); a = R sin phi.
+    d_over_R, a_over_R : float or ndarray
+        d/R and a/R, dimensionless.
+    s : float or ndarray
+        sigma/(mu R), dimensionless.
+    W_over_muR : float or ndarray
+        W/(mu R), dimensionless.
+    W_over_sigma : float or ndarray
+        W/sigma, dimensionless (inf where sigma = 0).
+    surface_share : float or ndarray
+        Share of the adhesion energy surface tension takes, sigma d/(W R)
+        (eq 12's split), dimensionless: 0 in JKR, 1 in the liquid limit.
+    regime : str or ndarray of str
+        'elasticity-dominated' (share < 10%), 'transition' or
+        'surface-tension-dominated' (share > 90%).
+    extrapolated : bool or ndarray of bool
+        True where the answer comes from eqs (12)-(13) outside the table.
+    valid : bool or ndarray of bool
+        True where the query has an answer.
+    reason : str or ndarray of str
+        Why a query has no answer ('' where it has one).
+    source : str
+        Where the answers come from: the table file, and eqs (12)-(13)
+        where extrapolated.
+    W, sigma, mu, R : float or ndarray
+        The inputs (N/m, N/m, Pa, m), mu from E where E was given.
+    """
+
+    d: float | np.ndarray
+    a: float | np.ndarray
+    phi: float | np.ndarray
+    d_over_R: float | np.ndarray
+    a_over_R: float | np.ndarray
+    s: float | np.ndarray
+    W_over_muR: float | np.ndarray
+    W_over_sigma: float | np.ndarray
+    surface_share: float | np.ndarray
+    regime: str | np.ndarray
+    extrapolated: bool | np.ndarray
+    valid: bool | np.ndarray
+    reason: str | np.ndarray
+    source: str
+    W: float | np.ndarray
+    sigma: float | np.ndarray
+    mu: float | np.ndarray
+    R: float | np.ndarray
+
+    @property
+    def E(self):
+        """Young's modulus, Pa (E = 3 mu: incompressible)."""
+        return 3 * self.mu
+
+
+@dataclass(frozen=True)
+class March:
+    """One FE march of a table: the equilibria along it, one entry per
+    contact size (dimensionless), and the march's own attributes."""
+
+    s: float                  # sigma/(mu R)
+    W_over_muR: np.ndarray
+    d_over_R: np.ndarray
+    a_over_R: np.ndarray
+    phi: np.ndarray           # contact line's polar angle, degrees
+    status: str               # 'complete' or 'partial' (stopped before phi_max; see failure)
+    failure: str              # why a partial march stopped ('' if complete)
+    attrs: dict               # every attribute of the march's group (solver options, times)
+
+    def __len__(self) -> int:
+        return self.W_over_muR.size
+
+
+class Table:
+    """A sweep file opened for queries: the shipped table by default.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A contactst sweep file (`contactst sweep`); None: the shipped table.
+
+    Attributes
+    ----------
+    path : Path
+        The file.
+    s : ndarray
+        The s = sigma/(mu R) values of its marches, ascending (dimensionless).
+    marches, holdout : tuple of March
+        The finished marches of the table and the held-out ones (those the
+        interpolant never sees; they test it).
+    provenance : dict
+        The file's attributes: contactst version, git commit, library
+        versions, the sweep's specification, dates.
+
+    Examples
+    --------
+    >>> from contactst._query import Table
+    >>> t = Table()
+    >>> print(t.s[0], t.s[-1], len(t.marches))
+    0.0 100.0 13
+    >>> r = t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
+    >>> print(f"{r.d:.4g} m, {r.regime}")
+    2.128e-06 m, transition
+    """
+
+    def __init__(self, path: str | Path | None = None):
+        self.path = Path(path) if path is not None else shipped_table()
+        if not self.path.is_file():
+            raise ValueError(f"table {self.path} does not exist")
+        self.provenance = provenance(self.path)  # a ValueError if not a sweep file
+        self._interp: Interpolant | None = None
+        self._marches: dict[str, tuple[March, ...]] = {}
+
+    def __repr__(self) -> str:
+        return f"Table({str(self.path)!r})"
+
+    @property
+    def interpolant(self) -> Interpolant:
+        """The interpolant (from the grid file beside the table, the cache, or built)."""
+        if self._interp is None:
+            self._interp = load_interpolant(self.path)
+        return self._interp
+
+    def _group(self, group: str) -> tuple[March, ...]:
+        if group not in self._marches:
+            names = ("W_over_muR", "d_over_R", "a_over_R", "phi")
+            out = []
+            for m in stored_marches(self.path, (group,), names, attrs=True):
+                attrs = m["attrs"]
+                out.append(March(s=m["s"], W_over_muR=m["W_over_muR"], d_over_R=m["d_over_R"],
+                                 a_over_R=m["a_over_R"], phi=np.degrees(m["phi"]),
+                                 status=str(attrs.get("status", "")),
+                                 failure=str(attrs.get("failure", "")), attrs=attrs))
+            self._marches[group] = tuple(out)
+        return self._marches[group]
+
+    @property
+    def marches(self) -> tuple[March, ...]:
+        return self._group("marches")
+
+    @property
+    def holdout(self) -> tuple[March, ...]:
+        return self._group("holdout")
+
+    @property
+    def s(self) -> np.ndarray:
+        return np.unique([m.s for m in self.marches])
+
+    def query(self, W, sigma, R, *, mu=None, E=None, extrapolate: bool = False,
+              outside: Literal["raise", "mask"] = "raise") -> QueryResult:
+        """d and a from this table; the arguments are those of `query`."""
+        values = _inputs(W, sigma, R, mu, E)
+        if outside not in OUTSIDE_CHOICES:
+            raise ValueError(f"outside must be 'raise' or 'mask', got {outside!r}")
+        res = answer(values["W"], values["sigma"], values["mu"], values["R"], self.interpolant,
+                     extrapolate=extrapolate)
+        return _result(res, values, self.path, outside)
+
+
+def query(W, sigma, R, *, mu=None, E=None, table: Table | str | Path | None = None,
+          extrapolate: bool = False, outside: Literal["raise", "mask"] = "raise") -> QueryResult:
+    """Depth d and contact radius a of a rigid sphere adhering to a soft,
+    incompressible gel with surface tension, from the FE table.
+
+    Parameters
+    ----------
+    W : float or array_like
+        Work of adhesion, J/m^2 (= N/m), > 0.
+    sigma : float or array_like
+        Surface tension of the gel, N/m, >= 0.
+    R : float or array_like
+        Sphere radius, m, > 0.
+    mu, E : float or array_like
+        Shear modulus or Young's modulus of the gel, Pa, > 0 (E = 3 mu);
+        exactly one of them.
+    table : Table, str or Path, optional
+        The sweep file to read (default: the shipped table).
+    extrapolate : bool
+        Outside the table, answer with eqs (12)-(13) (Style et al.'s
+        approximation, exact in the JKR and the liquid limits) and flag
+        the answer as extrapolated.  Refused even so where eq (12) sinks
+        the sphere by its diameter (d >= 2R: engulfed).
+    outside : {'raise', 'mask'}
+        What a query the table cannot answer gives: 'raise' raises
+        OutsideTableError, 'mask' returns NaN there with ``valid`` False and
+        the reason in ``reason``.
+
+    Returns
+    -------
+    QueryResult
+        Scalars for scalar inputs, arrays of the broadcast shape otherwise.
+
+    Raises
+    ------
+    ValueError
+        An input that is not a finite number in its range (the message
+        names it and its unit), or both or neither of mu and E.
+    OutsideTableError
+        With ``outside="raise"``, a query past the table's limits.
+
+    Examples
+    --------
+    A 10 um glass bead on an 85 kPa silicone gel:
+
+    >>> from contactst._query import query
+    >>> r = query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
+    >>> print(f"d = {r.d:.4g} m, a = {r.a:.4g} m, phi = {r.phi:.4g} deg")
+    d = 2.128e-06 m, a = 7.041e-06 m, phi = 44.75 deg
+    >>> r.regime, r.valid
+    ('transition', True)
+
+    Arrays broadcast; past the table's reach, mask instead of raising:
+
+    >>> import numpy as np
+    >>> r = query(W=np.array([0.05, 1.0]), sigma=0.04, E=85e3, R=10e-6, outside="mask")
+    >>> r.valid
+    array([ True, False])
+    >>> print(r.reason[1][:53])
+    W/(mu R) = 3.529: contact beyond the largest computed
+
+    >>> query(W=1.0, sigma=0.04, E=85e3, R=10e-6)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    contactst._query.api.OutsideTableError: W/(mu R) = 3.529: contact beyond the largest computed ...
+
+    With ``extrapolate=True`` eqs (12)-(13) answer there instead, flagged:
+
+    >>> r = query(W=1.0, sigma=0.04, E=85e3, R=10e-6, extrapolate=True)
+    >>> print(f"d/R = {r.d_over_R:.4g}, extrapolated: {r.extrapolated}")
+    d/R = 1.71, extrapolated: True
+    """
+    if not isinstance(table, Table):
+        table = _open(table)
+    return table.query(W, sigma, R, mu=mu, E=E, extrapolate=extrapolate, outside=outside)
+
+
+_OPEN: dict = {}
+
+
+def _open(path) -> Table:
+    """The Table of a path, kept while the file is unchanged, so that
+    repeated calls of `query` read the table once."""
+    p = Path(path) if path is not None else shipped_table()
+    try:
+        st = p.stat()
+    except OSError:
+        raise ValueError(f"table {p} does not exist") from None
+    key = (str(p.resolve()), st.st_mtime_ns, st.st_size)
+    if key not in _OPEN:
+        _OPEN.clear()
+        _OPEN[key] = Table(p)
+    return _OPEN[key]
+
+
+def _inputs(W, sigma, R, mu, E) -> dict:
+    """The inputs as float arrays, mu from E; a ValueError naming any that is
+    missing or out of its range."""
+    if (mu is None) == (E is None):
+        raise ValueError("give the gel's shear modulus mu or its Young's modulus E (Pa), "
+                         + ("not both" if mu is not None else "one of them"))
+    raw = {"W": W, "sigma": sigma, "R": R} | ({"mu": mu} if mu is not None else {"E": E})
+    out = {}
+    for field, value in raw.items():
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{FIELD_NAMES[field]} must be a number, got {value!r}") from None
+        bad = check_column(field, arr)
+        if bad.any():
+            raise ValueError(check_value(field, float(arr[bad].flat[0])))
+        out[field] = arr
+    if "E" in out:
+        out["mu"] = out.pop("E") / 3.0
+    return out
+
+
+def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
+    errors = np.asarray(res["error"], dtype=object)
+    valid = np.vectorize(lambda e: e is None, otypes=[bool])(errors) if errors.size else \
+        np.ones(errors.shape, bool)
+    if outside == "raise" and not valid.all():
+        reasons = tuple(str(e) for e in errors.flat if e is not None)
+        first = int(np.flatnonzero(~valid.ravel())[0])
+        msg = reasons[0]
+        if valid.size > 1:
+            msg = (f"query {first} (flat index) of {valid.size}: {msg}; {len(reasons)} of the "
+                   f"{valid.size} queries have no answer (outside='mask' answers the others)")
+        raise OutsideTableError(msg, reasons, first)
+    extrapolated = valid & (np.asarray(res["limit"]) != INSIDE)
+    reason = np.array([("" if e is None else str(e)) for e in errors.flat], dtype=str)
+    reason = reason.reshape(errors.shape) if reason.size else np.zeros(errors.shape, dtype=str)
+    regime = np.array([("" if r is None else str(r)) for r in np.asarray(res["regime"]).flat],
+                      dtype=str).reshape(errors.shape) if errors.size else np.zeros(errors.shape, str)
+    if extrapolated.all() and valid.any():
+        source = f"{EXTRAPOLATED}; table {path}"
+    elif extrapolated.any():
+        source = f"FE table {path}, and {EXTRAPOLATED} where extrapolated"
+    else:
+        source = f"FE table {path}"
+    fields = dict(d=res["d"], a=res["a"], phi=res["phi_deg"], d_over_R=res["d_over_R"],
+                  a_over_R=res["a_over_R"], s=res["s"], W_over_muR=res["W_over_muR"],
+                  W_over_sigma=res["W_over_sigma"], surface_share=res["surface_share"],
+                  regime=regime, extrapolated=extrapolated, valid=valid, reason=reason)
+    shape = errors.shape
+    inputs = {k: np.broadcast_to(values[k], shape) for k in ("W", "sigma", "mu", "R")}
+    fields = {k: np.asarray(v).reshape(shape) for k, v in fields.items()}
+    fields["surface_share"] = np.where(valid, fields["surface_share"], np.nan)
+    if shape == ():
+        fields = {k: _scalar(v) for k, v in fields.items()}
+        inputs = {k: float(v) for k, v in inputs.items()}
+    else:
+        inputs = {k: np.array(v) for k, v in inputs.items()}
+    return QueryResult(**fields, source=source, **inputs)
+
+
+def _scalar(v):
+    v = np.asarray(v)[()]
+    if isinstance(v, np.bool_):
+        return bool(v)
+    if isinstance(v, np.str_):
+        return str(v)
+    return float(v) if isinstance(v, np.floating) else v
+
+
+__all__ = ["OutsideTableError", "QueryResult", "Table", "query", "March"]
