@@ -5,43 +5,58 @@ from __future__ import annotations
 
 import json
 import math
+from enum import Enum
 from pathlib import Path
+from typing import Annotated, Optional
 
 import typer
 
 from .app import app
 
-E_MIN_PLAUSIBLE = 10.0  # Pa: softer than any gel; a modulus given in kPa, most likely
+
+class LengthUnit(str, Enum):
+    """Length unit of R, d, a and their uncertainties in the beads file."""
+
+    m = "m"
+    mm = "mm"
+    um = "um"
+    nm = "nm"
 
 
 @app.command()
 def fit(
-    data: Path = typer.Argument(..., help="CSV of beads: header R, d and/or a; optional d_err, "
-                                          "a_err, gel, E or mu (docs: contactst._fit.data)."),
-    E: float = typer.Option(None, "--youngs-modulus", "-E",
-                            help="Young's modulus E of the gel, Pa (incompressible: mu = E/3). "
-                                 "Or an E column in the file."),
-    mu: float = typer.Option(None, "--shear-modulus", "--mu", help="Shear modulus mu, Pa."),
-    units: str = typer.Option("m", "--units",
-                              help="Length unit of R, d, a and their uncertainties in the file: "
-                                   "m (default), mm, um (micrometres) or nm."),
-    shared: bool = typer.Option(False, "--shared",
-                                help="One W and one sigma for all gels (default: each gel "
-                                     "its own)."),
-    table: Path = typer.Option(None, "--table", help="Sweep file (default: the shipped table)."),
-    as_json: bool = typer.Option(False, "--json", help="One JSON object on stdout."),
-    plot: Path = typer.Option(None, "--plot", help="Write d and a against R (log axes: data, fit, "
-                                                   "JKR) to this PNG (needs the plot extra)."),
-    bootstrap: int = typer.Option(0, "--bootstrap",
-                                  help="Intervals from N residual-bootstrap refits instead of the "
-                                       "Jacobian (N >= 100 is sensible)."),
-    seed: int = typer.Option(0, "--seed", help="Random seed of the bootstrap."),
-    level: float = typer.Option(0.95, "--level", help="Confidence level of the intervals."),
-    w_range: tuple[float, float] = typer.Option((1e-4, 1.0), "--w-range",
-                                                help="Prior range of W, N/m (two numbers)."),
-    sigma_range: tuple[float, float] = typer.Option(
-        (1e-4, 1.0), "--sigma-range",
-        help="Prior range of sigma, N/m (two numbers; a tiny lower end is the JKR limit)."),
+    data: Annotated[Path, typer.Argument(
+        help="CSV of beads: header R, d and/or a; optional d_err, a_err, gel, E or mu "
+             "(docs: contactst._fit.data).")],
+    E: Annotated[Optional[float], typer.Option(
+        "--youngs-modulus", "-E",
+        help="Young's modulus E of the gel, Pa (incompressible: mu = E/3). "
+             "Or an E column in the file.")] = None,
+    mu: Annotated[Optional[float], typer.Option(
+        "--shear-modulus", "--mu", help="Shear modulus mu, Pa.")] = None,
+    units: Annotated[LengthUnit, typer.Option(
+        "--units", help="Length unit of R, d, a and their uncertainties in the file "
+                        "(um: micrometres).")] = LengthUnit.m,
+    shared: Annotated[bool, typer.Option(
+        "--shared", help="One W and one sigma for all gels (default: each gel its own).")] = False,
+    table: Annotated[Optional[Path], typer.Option(
+        "--table", help="Sweep file (default: the shipped table).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="One JSON object on stdout.")] = False,
+    plot: Annotated[Optional[Path], typer.Option(
+        "--plot", help="Write d and a against R (log axes: data, fit, JKR) to this PNG "
+                       "(needs the plot extra).")] = None,
+    bootstrap: Annotated[int, typer.Option(
+        "--bootstrap", help="Intervals from N residual-bootstrap refits instead of the "
+                            "Jacobian (N >= 100 is sensible).")] = 0,
+    seed: Annotated[int, typer.Option("--seed", help="Random seed of the bootstrap.")] = 0,
+    level: Annotated[float, typer.Option(
+        "--level", help="Confidence level of the intervals (0 to 1).")] = 0.95,
+    w_range: Annotated[tuple[float, float], typer.Option(
+        "--w-range", help="Prior range of W, N/m (two numbers).")] = (1e-4, 1.0),
+    sigma_range: Annotated[tuple[float, float], typer.Option(
+        "--sigma-range",
+        help="Prior range of sigma, N/m (two numbers; a tiny lower end is the JKR limit).")]
+        = (1e-4, 1.0),
 ) -> None:
     """Work of adhesion W and surface tension sigma from beads on a gel.
 
@@ -51,49 +66,50 @@ def fit(
     table's reach named and left out.  W and sigma are printed in mN/m.
     Exit status: 0 fitted; 1 too few beads inside the table's reach (for
     some gel: the others are still fitted and printed); 2 bad input."""
-    from contactst._fit.core import BadData, FitError, Surface, fit_gels, fitted_curves
-    from contactst._fit.data import read_beads
-    from contactst._query.cache import load_interpolant
-    from contactst._query.table import shipped_table
+    from contactst._fit import BadData, FitError, fit as fit_api, load_beads
+    from contactst._query import Table
 
-    table_path = table if table is not None else shipped_table()
     try:
         if bootstrap < 0:
             raise ValueError(f"--bootstrap must be >= 0, got {bootstrap}")
         if not 0 < level < 1:
             raise ValueError(f"--level must be between 0 and 1, got {level}")
-        beads = read_beads(data, units)
-        _set_modulus(beads, E, mu)
-        surface = Surface(load_interpolant(table_path))
+        beads = load_beads(data, E=E, mu=mu, units=units.value)
+        tab = Table(table)
     except ValueError as err:
         _fail(err, 2)
-    try:
-        results, failed = fit_gels(beads, surface, shared=shared, prior_W=w_range,
-                                   prior_sigma=sigma_range, level=level, bootstrap=bootstrap,
-                                   seed=seed)
-    except BadData as err:
-        _fail(err, 2)
-    except FitError as err:
-        _fail(err, 1)
+    results, failed = [], []
+    for gel in [None] if shared else beads.gels:
+        try:
+            results.append(fit_api(beads, gel=gel, shared=shared, table=tab, level=level,
+                                   bootstrap=bootstrap, seed=seed, W_range=w_range,
+                                   sigma_range=sigma_range))
+        except BadData as err:
+            _fail(f"gel {gel!r}: {err}" if gel else err, 2)
+        except FitError as err:
+            if shared:
+                _fail(err, 1)
+            failed.append((gel, err))
+        except ValueError as err:
+            _fail(err, 2)
     failures = [f"gel {g!r}: {err}" if g else str(err) for g, err in failed]
     if not results:
         _fail("\n".join(failures), 1)
-    curves = [fitted_curves(r, surface) for r in results]
     if plot is not None:
         try:
             from contactst.figures.fit import plot_fit
         except ImportError as err:
             _fail(f"{err}; --plot needs the plot extra: pip install 'contactst[plot]'", 2)
         try:
-            plot_fit(results, curves, plot)
+            plot_fit(results, [r.curves for r in results], plot)
         except (OSError, ValueError) as err:  # a missing directory, an unknown extension
             _fail(f"cannot write the plot {plot}: {err}", 2)
     if as_json:
-        out = _to_json(results, curves, table_path, data, units, shared, plot)
+        out = _to_json(results, tab.path, data, units.value, shared, plot)
         out["failed"] = [{"gel": g, "error": str(err)} for g, err in failed]
         typer.echo(json.dumps(out))
     else:
-        typer.echo(_human(results, table_path, data, units))
+        typer.echo(_human(results, tab.path, data, units.value))
         if plot is not None:
             typer.echo(f"wrote {plot}")
     if failures:
@@ -105,36 +121,6 @@ def fit(
 def _fail(err, code: int):
     typer.echo(f"error: {err}", err=True)
     raise typer.Exit(code)
-
-
-def _set_modulus(beads, E, mu) -> None:
-    """mu of every bead from the option or the file's column; one per gel."""
-    import numpy as np
-
-    in_file = bool(np.any(np.isfinite(beads.mu)))
-    if E is not None and mu is not None:
-        raise ValueError("give --youngs-modulus or --shear-modulus, not both")
-    given = E / 3.0 if E is not None else mu
-    name = "--youngs-modulus" if E is not None else "--shear-modulus"
-    if given is not None:
-        if in_file:
-            raise ValueError(f"the file has a modulus column and {name} is given too: keep one")
-        if not (math.isfinite(given) and given > 0):
-            raise ValueError(f"{name} must be a finite number > 0 Pa, got "
-                             f"{E if E is not None else mu}")
-        beads.mu[:] = given
-    elif not in_file:
-        raise ValueError("missing the gel's modulus: --youngs-modulus E or --shear-modulus mu "
-                         "(Pa), or an E or mu column in the file")
-    if np.any(3 * beads.mu < E_MIN_PLAUSIBLE):
-        raise ValueError(f"E = {3 * float(np.min(beads.mu)):g} Pa is softer than any gel: the "
-                         "modulus is in Pa (3 kPa is 3e3)")
-    for g in dict.fromkeys(beads.gel.tolist()):
-        m = beads.mu[beads.gel == g]
-        if np.ptp(m) > 1e-12 * m[0]:
-            raise ValueError(("beads of gel " + repr(g) if g else "beads without a gel column")
-                             + " have different moduli: one modulus per gel (label them with a "
-                             "gel column)")
 
 
 def _mN(v):
@@ -214,9 +200,10 @@ def _num(v):
     return v if math.isfinite(v) else None
 
 
-def _to_json(results, curves, table_path, data, units, shared, plot) -> dict:
+def _to_json(results, table_path, data, units, shared, plot) -> dict:
     fits = []
-    for r, c in zip(results, curves):
+    for r in results:
+        c = r.curves
         params = {}
         for k in ("W", "sigma"):
             st = r.status[k]

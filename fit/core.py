@@ -49,6 +49,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from contactst._query.interpolant import INSIDE
+from contactst.theory import jkr_contact_radius, jkr_depth_from_w
 
 from .data import Beads
 from .intervals import DIFF_STEP, identifiability, jacobian, profile_set
@@ -83,7 +84,19 @@ class Start:
 
 @dataclass
 class FitResult:
-    """One fit: one gel, or several with --shared.  SI units (N/m, Pa, m)."""
+    """One fit of W and sigma: to the beads of one gel, or of several gels
+    sharing W and sigma.  SI units (N/m, Pa, m); dimensionless where said.
+
+    The headline: `W`, `sigma` (best fit, N/m), `W_ci`, `sigma_ci` (their
+    intervals at `level`, 95% by default, N/m), `status` and `statement`
+    (per parameter: constrained, poorly constrained, one-sided bound or
+    unconstrained, and the sentence saying so; `identifiability` joins the
+    two sentences), `W_over_sigma` and its interval (dimensionless, what
+    the liquid limit determines even when W and sigma are not).  Then the
+    details `contactst fit` prints: the profile-likelihood sets, the fit's
+    statistics, the starts, every bead's measured and fitted values
+    (`beads`), the beads left out and why (`excluded`), the fitted curves
+    d(R) and a(R) per gel (`curves`) and the table fitted on (`table`)."""
 
     gels: list
     mu: dict                      # gel -> shear modulus, Pa
@@ -118,6 +131,23 @@ class FitResult:
     excluded: list                # [(line, gel, R, reason)]
     notes: list = field(default_factory=list)
     bootstrap: dict | None = None
+    table: str = ""               # the sweep file of the FE surface
+    curves: dict = field(default_factory=dict)  # gel -> fitted_curves' d(R), a(R), JKR's, m
+
+    @property
+    def W_ci(self) -> tuple:
+        """The interval of W at `level`, N/m (Jacobian or bootstrap)."""
+        return self.ci["W"]
+
+    @property
+    def sigma_ci(self) -> tuple:
+        """The interval of sigma at `level`, N/m (Jacobian or bootstrap)."""
+        return self.ci["sigma"]
+
+    @property
+    def identifiability(self) -> str:
+        """What the data constrain, one sentence per parameter."""
+        return "; ".join(self.statement[k] for k in PARAMS)
 
 
 # ---------------------------------------------------------------- the fit
@@ -216,7 +246,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     mu = {g: float(beads.mu[beads.gel == g][0]) for g in gels}
     rel = np.full(obs.n_all, np.nan)
     rel[mask] = r * obs.u[mask]
-    return FitResult(
+    res = FitResult(
         gels=gels, mu=mu, W=float(np.exp(best[0])), sigma=float(np.exp(best[1])),
         ci={k: tuple(float(x) for x in np.exp(np.clip(ci_ln[k], lb[i], ub[i])))
             for i, k in enumerate(PARAMS)},
@@ -232,7 +262,9 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
         surface_share=(float(np.min(share)), float(np.max(share))), starts=starts,
         starts_agree=starts_agree, starts_note=note,
         beads=_bead_table(beads, used, code, d_fit, a_fit, rel),
-        excluded=excluded, notes=notes, bootstrap=boot)
+        excluded=excluded, notes=notes, bootstrap=boot, table=surface.source)
+    res.curves = fitted_curves(res, surface)
+    return res
 
 
 def fit_gels(beads: Beads, surface: Surface, shared: bool = False, **kw):
@@ -512,8 +544,6 @@ def fitted_curves(res: FitResult, surface: Surface, n: int = 60, R_range=None) -
     """d and a against R for each gel of a fit (m): the FE surface at the
     fitted W and sigma (NaN outside the reach), and JKR at the same W
     (sigma ignored) for comparison."""
-    from contactst.theory import jkr_contact_radius, jkr_depth_from_w
-
     R_all = np.asarray(res.beads["R"])
     lo, hi = R_range if R_range is not None else (R_all.min() / 1.3, R_all.max() * 1.3)
     R = np.geomspace(lo, hi, n)

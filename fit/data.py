@@ -34,6 +34,7 @@ ALIASES = {
     "E": ("e", "youngs_modulus", "young_modulus"),
     "mu": ("mu", "shear_modulus"),
 }
+E_MIN_PLAUSIBLE = 10.0  # Pa: softer than any gel; a modulus given in kPa, most likely
 # Plausibility limits that catch a unit mistake: the model neglects gravity,
 # which matters long before a bead reaches a centimetre, and no bead is
 # smaller than a nanometre.
@@ -60,12 +61,98 @@ class Beads:
     def select(self, mask) -> "Beads":
         return Beads(*(getattr(self, k)[mask] for k in self.__dataclass_fields__))
 
+    @property
+    def gels(self) -> list[str]:
+        """The gel labels in the order they first appear ('' without a gel column)."""
+        return list(dict.fromkeys(str(g) for g in self.gel.tolist()))
+
+
+def beads_from_columns(columns, units: str = "m", where: str = "input") -> Beads:
+    """Beads from a mapping of columns (or a numpy structured array): the
+    names and aliases of a CSV header (module docstring), R and d and/or a
+    required, lengths in `units`, moduli in Pa; NaN (or None) where a
+    quantity was not measured.  Checked like a file (check_beads)."""
+    if units not in LENGTH_UNITS:
+        raise ValueError(f"the length unit must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
+    names = list(columns.dtype.names) if isinstance(columns, np.ndarray) else list(columns)
+    if not names:
+        raise ValueError(f"{where}: no bead columns (R, d and/or a are needed)")
+    cols = _map_header([str(k) for k in names], where)
+    lookup = {str(k): k for k in names}
+    n = None
+    scale = LENGTH_UNITS[units]
+
+    def column(field):
+        if field not in cols:
+            return None
+        raw = columns[lookup[cols[field]]]
+        if field == "gel":
+            return np.array([str(g) for g in np.atleast_1d(np.asarray(raw, dtype=object))],
+                            dtype=object)
+        try:
+            vals = np.atleast_1d(np.asarray([np.nan if v is None else v
+                                             for v in np.atleast_1d(np.asarray(raw, object))],
+                                            dtype=float))
+        except (TypeError, ValueError):
+            raise ValueError(f"{where}, column {cols[field]}: not all numbers") from None
+        return vals
+
+    got = {f: column(f) for f in ALIASES}
+    sizes = {f: v.size for f, v in got.items() if v is not None}
+    n = sizes["R"]
+    if any(m != n for m in sizes.values()):
+        raise ValueError(f"{where}: the columns differ in length ({sizes})")
+    if got["E"] is not None and got["mu"] is not None:
+        raise ValueError(f"{where}: both E and mu are given: keep one")
+    nan = np.full(n, np.nan)
+    length = lambda f: got[f] * scale if got[f] is not None else nan.copy()  # noqa: E731
+    mu = (got["E"] / 3.0 if got["E"] is not None else
+          got["mu"] if got["mu"] is not None else nan.copy())
+    for f in ("R", "E", "mu"):
+        v = got[f]
+        if v is not None and not np.all(np.isfinite(v)):
+            raise ValueError(f"{where}, column {cols[f]}: every bead needs a finite value")
+    gel = got["gel"] if got["gel"] is not None else np.full(n, "", dtype=object)
+    beads = Beads(R=length("R"), d=length("d"), a=length("a"), d_err=length("d_err"),
+                  a_err=length("a_err"), mu=mu, gel=gel, line=np.arange(n) + 1)
+    check_beads(beads, units, where)
+    return beads
+
+
+def set_modulus(beads: Beads, E=None, mu=None) -> None:
+    """mu of every bead from E or mu (Pa) or the beads' own column; one
+    modulus per gel.  A ValueError naming what is missing or implausible."""
+    in_file = bool(np.any(np.isfinite(beads.mu)))
+    if E is not None and mu is not None:
+        raise ValueError("give the Young's modulus E or the shear modulus mu, not both")
+    given = E / 3.0 if E is not None else mu
+    name = "E" if E is not None else "mu"
+    if given is not None:
+        if in_file:
+            raise ValueError(f"the beads have a modulus column and {name} is given too: keep one")
+        if not (math.isfinite(given) and given > 0):
+            raise ValueError(f"{name} must be a finite number > 0 Pa, got "
+                             f"{E if E is not None else mu}")
+        beads.mu[:] = given
+    elif not in_file:
+        raise ValueError("missing the gel's modulus: E or mu in Pa (--youngs-modulus or "
+                         "--shear-modulus), or an E or mu column with the beads")
+    if np.any(3 * beads.mu < E_MIN_PLAUSIBLE):
+        raise ValueError(f"E = {3 * float(np.min(beads.mu)):g} Pa is softer than any gel: the "
+                         "modulus is in Pa (3 kPa is 3e3)")
+    for g in dict.fromkeys(beads.gel.tolist()):
+        m = beads.mu[beads.gel == g]
+        if np.ptp(m) > 1e-12 * m[0]:
+            raise ValueError(("beads of gel " + repr(g) if g else "beads without a gel column")
+                             + " have different moduli: one modulus per gel (label them with a "
+                             "gel column)")
+
 
 def read_beads(path: str | Path, units: str = "m") -> Beads:
     """The beads of a CSV file, checked, in SI units.  ValueError with a
     message naming the line and column for anything unusable."""
     if units not in LENGTH_UNITS:
-        raise ValueError(f"--units must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
+        raise ValueError(f"the length unit must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
     scale = LENGTH_UNITS[units]
     try:
         # utf-8-sig: a spreadsheet's byte-order mark is not part of the first name

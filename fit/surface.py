@@ -15,10 +15,11 @@ class Surface:
     """The query's FE surface for the fit: vectorised d/R, a/R, and a smooth
     continuation past the table's reach used only while iterating."""
 
-    def __init__(self, interp: Interpolant):
+    def __init__(self, interp: Interpolant, source: str = ""):
         from scipy.interpolate import RegularGridInterpolator
 
         self.interp = interp
+        self.source = source  # the table file the interpolant comes from
         g = interp.grid
         # The same bilinear reading of the same grid as Interpolant.evaluate
         # inside the reach; outside, the coordinates are clipped to the grid.

@@ -353,13 +353,21 @@ GOOD = [["3", "0.52", "1.96"], ["10", "0.85", "5.0"], ["30", "1.2", "10"]]
     (["R", "d", "a"], [["3", "x", "2"]] + GOOD[1:], ["--units", "um"], "'x' is not a number"),
     (["R", "d", "a", "d_err"], [r + ["0.02"] for r in GOOD], ["--units", "um"],
      "not for all"),
-    (["R", "d", "a"], GOOD, ["--units", "inch"], "--units must be one of"),
 ])
 def test_bad_input_is_refused_with_a_clear_message(tmp_path, header, rows, args, message):
     csv = write_csv(tmp_path / "bad.csv", header, rows)
     res = runner.invoke(app, ["fit", str(csv), "-E", "500e3"] + args)
     assert res.exit_code == 2, res.output
     assert res.stderr.startswith("error:") and message in res.stderr, res.stderr
+
+
+def test_an_unknown_length_unit_is_refused_with_the_choices(tmp_path):
+    """--units is a choice: the command line refuses anything else (exit 2)
+    and names the valid units."""
+    csv = write_csv(tmp_path / "bad.csv", ["R", "d", "a"], GOOD)
+    res = runner.invoke(app, ["fit", str(csv), "-E", "500e3", "--units", "inch"])
+    assert res.exit_code == 2, res.output
+    assert "inch" in res.stderr and all(f"'{u}'" in res.stderr for u in ("m", "mm", "um", "nm"))
 
 
 @pytest.mark.parametrize("extra, file_E, message", [
@@ -466,3 +474,59 @@ def test_beads_from_held_out_fe_marches_recover_W_and_sigma(surface, W_over_sigm
     assert r.n_used == n
     assert abs(r.W / (W_over_sigma * sigma) - 1) < 0.01, r.W
     assert abs(r.sigma / sigma - 1) < 0.01, r.sigma
+
+
+# ---------------------------------------------------------------- the Python API
+
+def test_api_fit_of_columns_recovers_W_and_sigma(interp):
+    """fit() on a mapping of bead columns (micrometres, E in Pa): the true
+    W inside its interval and within 5%, as from a file."""
+    from contactst._fit import FitResult, fit
+
+    beads, _ = beads_for(interp, 85e3)
+    cols = {"R": beads.R * 1e6, "d": beads.d * 1e6, "a": beads.a * 1e6}
+    r = fit(cols, E=85e3, units="um")
+    assert isinstance(r, FitResult) and r.n_used == len(beads)
+    assert abs(r.W / W_TRUE - 1) < 0.05 and inside(r.W_ci, W_TRUE)
+    assert inside(r.sigma_ci, SIGMA_TRUE)
+    assert r.W_ci == r.ci["W"] and r.sigma_ci == r.ci["sigma"]
+    assert r.identifiability.startswith("W = ") and "sigma" in r.identifiability
+    assert r.table == str(shipped_table()) and set(r.curves) == {""}
+    # a numpy structured array of the same columns gives the same fit
+    arr = np.zeros(len(beads), dtype=[("R", float), ("d", float), ("a", float)])
+    for k in ("R", "d", "a"):
+        arr[k] = cols[k]
+    assert fit(arr, mu=85e3 / 3, units="um").W == pytest.approx(r.W, rel=1e-9)
+
+
+def test_api_fit_of_a_file_is_the_command_line_fit(interp, tmp_path):
+    from contactst._fit import fit
+
+    beads, _ = beads_for(interp, 250e3)
+    csv = beads_csv(tmp_path / "b.csv", beads)
+    r = fit(csv, E=250e3, units="um")
+    out = json.loads(runner.invoke(app, ["fit", str(csv), "--units", "um", "-E", "250e3",
+                                         "--json"]).stdout)["fits"][0]
+    assert out["W"]["best_fit"] == r.W and out["sigma"]["best_fit"] == r.sigma
+    assert out["W"]["ci"] == list(r.W_ci) and out["sigma"]["statement"] == r.statement["sigma"]
+
+
+def test_api_fit_refuses_ambiguous_or_bad_input(tmp_path):
+    from contactst._fit import fit
+
+    csv = write_csv(tmp_path / "g.csv", ["gel", "E", "R", "d", "a"],
+                    [[g] + ["85e3"] + r for g in "AB" for r in GOOD])
+    with pytest.raises(ValueError, match="2 gels .'A', 'B'.*gel=.*shared=True"):
+        fit(csv, units="um")
+    with pytest.raises(ValueError, match="no beads of gel 'C'"):
+        fit(csv, units="um", gel="C")
+    with pytest.raises(ValueError, match="not both"):
+        fit({"R": [3, 10, 30], "d": [0.5, 0.8, 1.2]}, E=3e3, mu=1e3, units="um")
+    with pytest.raises(ValueError, match="missing the gel's modulus"):
+        fit({"R": [3, 10, 30], "d": [0.5, 0.8, 1.2]}, units="um")
+    with pytest.raises(ValueError, match="lacks column"):
+        fit({"radius": [3, 10, 30]}, E=3e3, units="um")
+    with pytest.raises(ValueError, match="length unit must be one of"):
+        fit(csv, units="inch", gel="A")
+    with pytest.raises(ValueError, match="level must be between 0 and 1"):
+        fit(csv, units="um", gel="A", level=95)
