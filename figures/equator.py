@@ -14,6 +14,8 @@ import numpy as np
 from contactst._query.table import stored_marches
 from contactst.theory import style_depth
 
+from .style import new_figure
+
 
 def marches_past_equator(table: Path, margin_deg: float = 5.0) -> list[dict]:
     """The table's marches whose contact line passes 90 + margin deg (s > 0)."""
@@ -52,13 +54,11 @@ def equator_jump(phi_deg: np.ndarray, y: np.ndarray, window_deg: float = 30.0,
 def fig_equator(table: Path):
     """d/R, W/sigma and Gamma/(sigma R^2) against phi for the marches that
     pass the equator (a ValueError if none does)."""
-    from .paper import _plt
-
     marches = marches_past_equator(Path(table))
     if not marches:
         raise ValueError(f"{table} has no march past the equator (phi > 95 deg)")
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig = new_figure(figsize=(13, 4))
+    axes = fig.subplots(1, 3)
     for m in marches:
         s, phi = m["s"], m["phi_deg"]
         jumps = [equator_jump(phi, m[k]) for k in ("d_over_R", "G", "Gamma")]

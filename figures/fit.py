@@ -7,24 +7,25 @@ from pathlib import Path
 
 import numpy as np
 
+from .style import new_figure, save_png
+
+DPI = 120
+
 
 def plot_fit(results, curves, path: Path):
     """Two panels (d, a against R, micrometres), one colour per gel; filled
     markers: beads fitted; hollow: beads outside the table's reach; solid
     line: the FE surface at the fitted W and sigma (absent outside the
     reach); dashed: JKR with the same W (sigma ignored)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib import rcParams
+    from matplotlib.lines import Line2D
     from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
-    from matplotlib.lines import Line2D
-
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.6), layout="constrained")
+    fig = new_figure(figsize=(9, 4.6), layout="constrained")
+    axes = fig.subplots(1, 2)
     handles = []
     any_out = False
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = rcParams["axes.prop_cycle"].by_key()["color"]
     k = 0
     for res, cur in zip(results, curves):
         b = res.beads
@@ -68,7 +69,4 @@ def plot_fit(results, curves, path: Path):
         handles.append(Line2D([], [], color="k", marker="o", mfc="none", ls="none",
                               label="outside the table's reach (not fitted)"))
     fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=7, frameon=False)
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_png(fig, path, DPI)

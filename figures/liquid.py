@@ -18,6 +18,7 @@ from scipy.interpolate import PchipInterpolator
 from contactst._query.table import stored_marches
 from contactst.theory import liquid_depth
 
+from .style import new_figure
 
 SEED_W_OVER_SIGMA = 0.05  # below it the seed's first contacts may wiggle in W
 
@@ -88,13 +89,11 @@ def fig_liquid(table: Path, s_min: float = 20.0, s_show: float = 10.0):
     """The departure from the liquid limit in d/R and phi against W/sigma of
     the marches with s >= s_show, and (right, on its own scale) that of
     their extrapolation to s -> infinity from the marches with s >= s_min."""
-    from .paper import _plt
-
-    plt = _plt()
     marches = large_s_marches(Path(table), min(s_show, s_min))
     if not any(m["s"] >= s_min for m in marches):
         raise ValueError(f"{table} has no march with s >= {s_min:g}")
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    fig = new_figure(figsize=(15, 4))
+    axes = fig.subplots(1, 3)
     for m in marches:
         w = m["w"]
         axes[0].plot(w, 100 * (m["d"] / w - 1), "o-", ms=3, lw=0.7, label=f"s = {m['s']:g}")

@@ -11,18 +11,16 @@ from pathlib import Path
 import numpy as np
 
 from contactst._query.cache import load_interpolant
+from contactst._query.interpolant import REGIME_BOUNDS, surface_share
 from contactst._query.table import stored_marches
 from contactst.theory import (jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius,
                               style_contact_radius, style_depth)
 
+from .equator import fig_equator, marches_past_equator
+from .liquid import fig_liquid, large_s_marches
+from .style import new_figure, save_png
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+DPI = 110
 
 
 def _march(table: Path, s: float) -> dict:
@@ -43,8 +41,8 @@ def _table_s(table: Path) -> np.ndarray:
 def _against_limit(x, m, x_theory, d_theory, a_theory, limit: str, xlabel: str, title: str,
                    log: bool):
     """FE d/R and a/R against x, with a limit theory's curves."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
+    fig = new_figure(figsize=(5, 4))
+    ax = fig.subplots()
     plot = ax.loglog if log else ax.plot
     plot(x, m["d_over_R"], "o", ms=3, label="FE d/R")
     plot(x, m["a_over_R"], "s", ms=3, label="FE a/R")
@@ -74,11 +72,11 @@ def fig3b(table: Path, s: float = 50.0):
 
 def fig4a(table: Path, s_max: float = 50.0):
     """d/R against W/(mu R) at W/sigma = 1 (so s = W/(mu R)), with both limits."""
-    plt = _plt()
     interp = load_interpolant(table)
     X = np.geomspace(1e-3, s_max, 300)
     d, _, code, _ = interp.evaluate(X, X)
-    fig, ax = plt.subplots(figsize=(5, 4))
+    fig = new_figure(figsize=(5, 4))
+    ax = fig.subplots()
     ax.semilogx(X, d, "C0-", lw=2, label="FE (table)")
     ax.semilogx(X, jkr_depth_from_w(X), "k--", lw=1, label="JKR (s = 0)")
     ax.semilogx(X, np.ones_like(X), "k:", lw=1, label="liquid, d/R = W/σ = 1")
@@ -95,8 +93,8 @@ def fig4a(table: Path, s_max: float = 50.0):
 
 def fig4bcd(table: Path, s_values=(0.0, 1.0, 50.0), a_target: float = 0.5):
     """Unloaded surface profiles at equal contact area for three s."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, len(s_values), figsize=(4 * len(s_values), 3.4), sharey=True)
+    fig = new_figure(figsize=(4 * len(s_values), 3.4))
+    axes = fig.subplots(1, len(s_values), sharey=True)
     for ax, s in zip(np.atleast_1d(axes), s_values):
         m = _march(table, s)
         i = int(np.argmin(np.abs(m["a_over_R"] - a_target)))
@@ -117,8 +115,8 @@ def fig4bcd(table: Path, s_values=(0.0, 1.0, 50.0), a_target: float = 0.5):
 
 def fig6(table: Path, s_values=(0.1, 1.0, 10.0, 50.0)):
     """FE against eqs (12) (d) and (13) (a) for several s."""
-    plt = _plt()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 4))
+    fig = new_figure(figsize=(9, 4))
+    ax1, ax2 = fig.subplots(1, 2)
     for k, s in enumerate(s_values):
         m = _march(table, s)
         X, s_m = m["W_over_muR"], m["s"]
@@ -138,9 +136,6 @@ def regime_map(table: Path):
     """Contours of d/R and a/R over (W/(mu R), W/sigma) from the query
     surface, and the regime bounds (surface tension's share of the adhesion
     energy, 10% and 90%)."""
-    from contactst._query.interpolant import REGIME_BOUNDS, surface_share
-
-    plt = _plt()
     interp = load_interpolant(table)
     X = np.geomspace(1e-5, 300, 300)  # to s = 100 at W/sigma = 3
     Y = np.geomspace(1e-3, 2.0, 240)
@@ -148,7 +143,8 @@ def regime_map(table: Path):
     S = XX / YY
     d, a, code, _ = interp.evaluate(XX, S)
     share = surface_share(XX, S, d)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    fig = new_figure(figsize=(10, 4.2))
+    axes = fig.subplots(1, 2, sharey=True)
     base = [1e-4, 1e-3, 1e-2, 0.03, 0.1, 0.3, 0.5, 0.7, 0.9]
     # past the equator d/R passes 1 while a/R turns back below 1
     for ax, field, name, levels in ((axes[0], d, "d/R", base + [1.0, 1.25, 1.5]),
@@ -171,10 +167,8 @@ FIGURES = {"fig3a": fig3a, "fig3b": fig3b, "fig4a": fig4a, "fig4bcd": fig4bcd, "
 
 
 def make_all(table: Path, out_dir: Path) -> list[Path]:
-    from .equator import fig_equator, marches_past_equator
-    from .liquid import fig_liquid, large_s_marches
-
-    plt = _plt()
+    """Every figure the table supports, written to out_dir as <name>.png
+    (PNGs without version metadata: the same table gives the same bytes)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     table = Path(table)
@@ -184,9 +178,5 @@ def make_all(table: Path, out_dir: Path) -> list[Path]:
     makers = dict(FIGURES) | {name: make for name, (has, make) in optional.items() if has(table)}
     written = []
     for name, make in makers.items():
-        fig = make(table)
-        path = out_dir / f"{name}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+        written.append(save_png(make(table), out_dir / f"{name}.png", DPI))
     return written

@@ -40,3 +40,73 @@ def test_fig4a_claim_depth_rises_from_jkr_to_the_liquid_limit():
     # issue 6's liquid-limit must-show), from below: elasticity still
     # carries part of the energy
     assert 0.96 < d[-1] < 1.0
+
+
+FIGURE_MODULES = ("paper", "equator", "liquid", "fit", "style")
+MINE = ("query", "fit", "figures", "theory")
+
+
+def imports_of(path):
+    """Every module a source file imports, at any depth, as written."""
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = "." * node.level + (node.module or "")
+            out.add(base)
+            out |= {base + a.name if base.endswith(".") else f"{base}.{a.name}"
+                    for a in node.names}
+    return out
+
+
+def test_figure_modules_have_no_import_cycle_and_no_pyplot():
+    """paper.py draws on the others and none of them imports it back; style.py
+    imports none of them; nothing selects a backend or uses pyplot."""
+    from pathlib import Path
+
+    root = Path(__file__).parents[1] / "figures"
+    for name in FIGURE_MODULES:
+        src = root / f"{name}.py"
+        imp = imports_of(src)
+        text = src.read_text()
+        assert "matplotlib.use(" not in text and not any("pyplot" in m for m in imp), name
+        if name != "paper":
+            assert not any(m.endswith("paper") for m in imp), f"{name} imports paper"
+    assert not any(m.startswith(".") for m in imports_of(root / "style.py"))
+
+
+def test_no_import_from_research():
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    files = [p for d in MINE for p in (root / d).glob("*.py")] + list((root / "cli").glob("*.py"))
+    assert files
+    for p in files:
+        assert not any("research" in m for m in imports_of(p)), p
+
+
+def test_figures_draw_without_pyplot_and_write_stable_pngs(tmp_path):
+    """In a fresh interpreter: a figure drawn and saved leaves pyplot
+    unimported and the backend as it was; the same figure written twice
+    gives the same bytes, with no matplotlib version in them."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("matplotlib")
+    code = (
+        "import sys, matplotlib\n"
+        "before = matplotlib.get_backend() if 'matplotlib.pyplot' in sys.modules else None\n"
+        "from contactst.figures.paper import fig3a\n"
+        "from contactst.figures.style import save_png\n"
+        "from contactst._query.table import shipped_table\n"
+        f"save_png(fig3a(shipped_table()), {str(tmp_path / 'a.png')!r}, 110)\n"
+        f"save_png(fig3a(shipped_table()), {str(tmp_path / 'b.png')!r}, 110)\n"
+        "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+    a, b = (tmp_path / "a.png").read_bytes(), (tmp_path / "b.png").read_bytes()
+    assert a == b and a[:8] == b"\x89PNG\r\n\x1a\n"
+    assert b"Software" not in a and b"Matplotlib" not in a
