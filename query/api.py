@@ -332,8 +332,7 @@ def _inputs(W, sigma, R, mu, E) -> dict:
 
 def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
     errors = np.asarray(res["error"], dtype=object)
-    valid = np.vectorize(lambda e: e is None, otypes=[bool])(errors) if errors.size else \
-        np.ones(errors.shape, bool)
+    valid = np.asarray(errors == None, dtype=bool)  # noqa: E711 - elementwise
     if outside == "raise" and not valid.all():
         reasons = tuple(str(e) for e in errors.flat if e is not None)
         first = int(np.flatnonzero(~valid.ravel())[0])
@@ -343,10 +342,8 @@ def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
                    f"{valid.size} queries have no answer (outside='mask' answers the others)")
         raise OutsideTableError(msg, reasons, first)
     extrapolated = valid & (np.asarray(res["limit"]) != INSIDE)
-    reason = np.array([("" if e is None else str(e)) for e in errors.flat], dtype=str)
-    reason = reason.reshape(errors.shape) if reason.size else np.zeros(errors.shape, dtype=str)
-    regime = np.array([("" if r is None else str(r)) for r in np.asarray(res["regime"]).flat],
-                      dtype=str).reshape(errors.shape) if errors.size else np.zeros(errors.shape, str)
+    reason = np.where(valid, "", errors).astype(str)
+    regime = np.where(valid, np.asarray(res["regime"], dtype=object), "").astype(str)
     if extrapolated.all() and valid.any():
         source = f"{EXTRAPOLATED}; table {path}"
     elif extrapolated.any():
