@@ -66,12 +66,18 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
 
     Examples
     --------
+    A coarse march at s = 1 to a contact-line angle of 20 degrees, its last
+    state beside Style et al.'s interpolation (eq 12 of the paper):
+
     >>> import contactst
-    >>> r = contactst.solve(1.0, 30.0, mesh_ratio=1.15)
+    >>> from contactst.theory import style_depth
+    >>> r = contactst.solve(1.0, 20.0, mesh_ratio=1.15)
     >>> r.failure is None
     True
-    >>> print(f"a/R = {r.a_over_R[-1]:.3f}, d/R = {r.d_over_R[-1]:.4f}")
-    a/R = 0.474, d/R = 0.0878
+    >>> print(f"a/R = {r.a_over_R[-1]:.2f}, W/(mu R) = {r.W_over_muR[-1]:.2f}")
+    a/R = 0.31, W/(mu R) = 0.06
+    >>> bool(abs(r.d_over_R[-1] / style_depth(r.W_over_muR[-1], 1.0) - 1) < 0.05)
+    True
     """
     opts = options if options is not None else SolverOptions()
     if growth is not None:

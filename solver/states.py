@@ -1,9 +1,10 @@
 """The deformed gel of a march's contact sizes, as mesh files for ParaView.
 
 One file per recorded contact size (meshio: VTU or XDMF), the P2 mesh in
-the current configuration (r, z in units of R) with its fields at the nodes:
+the current configuration ((r, z, 0) in units of R: the (r, z) half-plane
+of the axisymmetric body) with its fields at the nodes:
 
-    displacement   (u_r, u_z) over R
+    displacement   (u_r, u_z, 0) over R
     q_over_mu      the pressure unknown relative to the stress-free state,
                    q = p - mu, over mu (P1: at the mid-side nodes the mean of
                    the edge's ends)
@@ -45,8 +46,10 @@ def deformed_mesh(hs: HalfSpace, x: np.ndarray):
     J = np.bincount(cells.ravel(), J_cells.ravel(), minlength=n) \
         / np.bincount(cells.ravel(), minlength=n)
     stretch_theta = np.where(X[:, 0] > 0, 1 + u[:, 0] / np.where(X[:, 0] > 0, X[:, 0], 1), 1.0)
-    return meshio.Mesh(points=X + u, cells=[("triangle6", cells)],
-                       point_data={"displacement": u, "q_over_mu": q, "J": J,
+    # ParaView takes 3D points: (r, z, 0), so that "Warp By Vector" works too.
+    flat = np.zeros((n, 1))
+    return meshio.Mesh(points=np.hstack([X + u, flat]), cells=[("triangle6", cells)],
+                       point_data={"displacement": np.hstack([u, flat]), "q_over_mu": q, "J": J,
                                    "stretch_s": surface_stretch(hs, x),
                                    "stretch_theta": stretch_theta})
 

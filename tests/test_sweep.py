@@ -264,7 +264,7 @@ def test_failing_march_is_recorded_and_reported(tmp_path, monkeypatch):
     (["--jobs", "0"], "--jobs"),
     (["--backend", "spark"], "--backend"),
     (["--backend", "dask"], "--scheduler"),
-    (["--preset", "huge"], "unknown preset"),
+    (["--preset", "huge"], "--preset"),
     (["--mesh-ratio", "1"], "mesh ratio q"),
     (["--mesh-ratio", "nan"], "mesh ratio q"),
 ])
@@ -291,35 +291,42 @@ def test_parse_s_values():
     assert SweepSpec(s_values=(1, 0, 1)).s_values == (0.0, 1.0)  # sorted, unique
 
 
-def test_mesh_from_s_picks_each_marchs_mesh_and_round_trips(tmp_path):
-    spec = SweepSpec(s_values=(1.0, 2.0), holdout_s=(1.5,),
-                     mesh_from_s=((1.5, {"q": 1.2}), (2.0, {"q": 1.25, "r_fine": 2.0})))
-    assert SweepSpec.from_json(spec.to_json()) == spec
-    assert spec.solver_for("marches", 1.0).mesh == spec.solver.mesh
-    assert spec.solver_for("marches", 2.0).mesh.q == 1.25
-    assert spec.solver_for("marches", 2.0).mesh.r_fine == 2.0
-    held = spec.solver_for("holdout", 1.5).mesh  # q = 1.2, shifted by half of its ring
-    assert held.q == 1.2 and held.r_inner == pytest.approx(spec.solver.mesh.r_inner * 1.2 ** 0.5)
-    assert with_overrides(spec, q=1.1).mesh_from_s == ()  # an explicit q is for every march
-    assert with_overrides(spec, a_max=0.05).mesh_from_s == spec.mesh_from_s
-    # each march stores the options it ran with
+def test_each_march_stores_the_options_it_ran_with(tmp_path):
     path = tmp_path / "m.h5"
-    run_sweep(SweepSpec(s_values=(0.0, 1.0), a_max=0.04, solver=preset("quick").solver,
-                        mesh_from_s=((1.0, {"q": 1.3}),)), path, jobs=1)
+    spec = SweepSpec(s_values=(0.0,), holdout_s=(1.0,), a_max=0.04, solver=preset("quick").solver)
+    assert SweepSpec.from_json(spec.to_json()) == spec
+    run_sweep(spec, path, jobs=1)
     with h5py.File(path) as f:
-        qs = [json.loads(g.attrs["solver_options"])["mesh"]["q"] for g in f["marches"].values()]
-    assert qs == [1.15, 1.3]
+        table = json.loads(f["marches/000_s=0"].attrs["solver_options"])["mesh"]
+        held = json.loads(f["holdout/000_s=1"].attrs["solver_options"])["mesh"]
+    assert table["q"] == held["q"] == 1.15
+    # held out: shifted by half a ring, so its contact sizes fall between the table's
+    assert held["r_inner"] == pytest.approx(table["r_inner"] * 1.15 ** 0.5)
 
 
-@pytest.mark.parametrize("pairs, message", [
-    (((1.0, {"q": 0.9}),), "q must be in"),
-    (((1.0, {"qq": 1.1}),), "unexpected keyword"),
-    (((2.0, {"q": 1.1}), (1.0, {"q": 1.2})), "must rise"),
-    (((1.0,),), "takes pairs"),
-])
-def test_mesh_from_s_refuses_bad_input(pairs, message):
-    with pytest.raises(ValueError, match=message):
-        SweepSpec(s_values=(1.0,), mesh_from_s=pairs)
+def test_files_with_the_retired_experiment_switches_still_read():
+    """Files of 0.1.0 record the past-equator switches; at the values that
+    left the march as it is they read, at any other they are refused."""
+    old = json.loads(preset("published").to_json())
+    old["solver"] |= {"roll_path": "chord", "roll_edges": 1, "refine_max": 0, "max_edge": None,
+                      "admissible": False, "nodal_guard": True}
+    old["solver"]["mesh"] |= {"diagonal": "uniform", "diagonal_rows": None, "fan_r": None,
+                              "fan_levels": 1}
+    assert SweepSpec.from_json(json.dumps(old)) == preset("published")
+    for where, key, value in (("solver", "refine_max", 2), ("mesh", "diagonal", "unionjack")):
+        bad = json.loads(json.dumps(old))
+        (bad["solver"] if where == "solver" else bad["solver"]["mesh"])[key] = value
+        with pytest.raises(ValueError, match=key):
+            SweepSpec.from_json(json.dumps(bad))
+    with pytest.raises(ValueError, match="mesh_from_s"):
+        SweepSpec.from_json(json.dumps(old | {"mesh_from_s": [[50, {"q": 1.12}]]}))
+
+
+def test_the_shipped_table_reads_as_the_published_preset():
+    from contactst._query.table import shipped_table
+
+    with h5py.File(shipped_table()) as f:
+        assert SweepSpec.from_json(str(f.attrs["sweep_spec"])) == preset("published")
 
 
 # --- Dask --------------------------------------------------------------------------------------
