@@ -13,11 +13,14 @@ of the axisymmetric body) with its fields at the nodes:
     stretch_theta  hoop stretch x_r / X_r (1 on the axis)
 
 and a ParaView collection (states.pvd) that orders the files by contact
-angle phi.
+angle phi.  states.json lists every file with s, phi (deg), a/R and the
+sphere's displacement delta/R (its centre at z = 1 - delta; at zero load,
+the depth d of its lowest point).
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -84,15 +87,18 @@ class StateWriter:
         self.directory.mkdir(parents=True, exist_ok=True)
         self.suffix = FORMATS[fmt]
         self.written: list[tuple[float, Path]] = []
+        self.index: list[dict] = []
 
     def __call__(self, hs: HalfSpace, state, size: ContactSize) -> None:
         import meshio
 
         path = self.directory / f"size_{len(self.written):03d}{self.suffix}"
-        mesh = deformed_mesh(hs, state.x)
-        mesh.field_data = {}
-        meshio.write(path, mesh)
+        meshio.write(path, deformed_mesh(hs, state.x))
         self.written.append((float(np.degrees(size.phi)), path))
+        # the sphere's place and the contact line, for whoever draws the states
+        self.index.append({"file": path.name, "s": hs.s, "phi_deg": float(np.degrees(size.phi)),
+                           "a_over_R": float(size.a_over_R), "delta_over_R": float(state.delta)})
+        (self.directory / "states.json").write_text(json.dumps(self.index, indent=1) + "\n")
         self._write_collection()
 
     def _write_collection(self) -> None:
