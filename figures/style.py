@@ -3,7 +3,7 @@ figure is written as a PNG.
 
 Figures are drawn on `matplotlib.figure.Figure` objects, not through
 pyplot, so no backend is chosen or forced here: saving a Figure renders it
-with Agg whatever backend the caller's session uses.  matplotlib (the plot
+with Agg whatever backend the calling program uses.  matplotlib (the plot
 extra) is imported when a figure is made, so the analysis functions of
 these modules work without it."""
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from contactst._query.answer import answer
+
 from .data import Beads
 
 
@@ -17,8 +19,6 @@ def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 
                     seed: int | None = 0, gel: str = "", rng=None):
     """(beads inside the reach, radii left out).  SI units: W, sigma N/m,
     E Pa (mu = E/3), R m."""
-    from contactst._query.answer import answer
-
     R = np.asarray(R, float)
     mu = E / 3.0
     res = answer(W, sigma, mu, R, interp)

@@ -20,7 +20,7 @@ from .cache import load_interpolant
 from .interpolant import INSIDE, Interpolant
 from .table import provenance, shipped_table, stored_marches
 
-EXTRAPOLATED = "eqs (12)-(13) (Style et al.'s approximation, extrapolated outside the table)"
+EXTRAPOLATED = "eqs (12)-(13)"  # Style et al.'s approximation, outside the table
 OUTSIDE_CHOICES = ("raise", "mask")
 
 
@@ -78,8 +78,9 @@ class QueryResult:
     reason : str or ndarray of str
         Why a query has no answer ('' where it has one).
     source : str
-        Where the answers come from: the table file, and eqs (12)-(13)
-        where extrapolated.
+        Where the answers come from: the table file's path; 'eqs (12)-(13)'
+        where every answer is extrapolated; '<path>; eqs (12)-(13) where
+        extrapolated' for a mixture.
     W, sigma, mu, R : float or ndarray
         The inputs (N/m, N/m, Pa, m), mu from E where E was given.
     """
@@ -345,11 +346,11 @@ def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
     reason = np.where(valid, "", errors).astype(str)
     regime = np.where(valid, np.asarray(res["regime"], dtype=object), "").astype(str)
     if extrapolated.all() and valid.any():
-        source = f"{EXTRAPOLATED}; table {path}"
+        source = EXTRAPOLATED
     elif extrapolated.any():
-        source = f"FE table {path}, and {EXTRAPOLATED} where extrapolated"
+        source = f"{path}; {EXTRAPOLATED} where extrapolated"
     else:
-        source = f"FE table {path}"
+        source = str(path)
     fields = dict(d=res["d"], a=res["a"], phi=res["phi_deg"], d_over_R=res["d_over_R"],
                   a_over_R=res["a_over_R"], s=res["s"], W_over_muR=res["W_over_muR"],
                   W_over_sigma=res["W_over_sigma"], surface_share=res["surface_share"],

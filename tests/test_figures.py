@@ -36,9 +36,8 @@ def test_fig4a_claim_depth_rises_from_jkr_to_the_liquid_limit():
     assert np.all(code == 0)
     assert np.all(np.diff(d) > 0)
     assert d[0] == pytest.approx(jkr_depth_from_w(s[0]), rel=0.05)
-    # ... and at s = 100 is within 4% of the liquid limit (the tolerance of
-    # issue 6's liquid-limit must-show), from below: elasticity still
-    # carries part of the energy
+    # ... and at s = 100 is within 4% of the liquid limit, from below:
+    # elasticity still carries part of the energy
     assert 0.96 < d[-1] < 1.0
 
 

@@ -4,7 +4,7 @@ intervals and identifiability, the table's reach, and bad input.
 Oracles: the known (W, sigma) the synthetic beads were generated with
 (from the FE surface itself, contactst._query, plus 3% multiplicative
 Gaussian noise on d and a, fixed seeds), never the fit's own output.  The
-beads are the Style-like set of the issue: ten radii log-spaced from 3 to
+beads are a Style-like set: ten radii log-spaced from 3 to
 30 um, (W, sigma) = (60, 40) mN/m, E = 3, 85, 250, 500 kPa.  Only the beads
 the table answers at the true (W, sigma) are kept, and each test asserts
 how many that is: on the softest gel (3 kPa) the beads sit past the

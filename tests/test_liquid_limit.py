@@ -62,8 +62,8 @@ def test_s1000_meets_the_liquid_limit_to_146_degrees(reach_marches):
 def test_departure_from_the_liquid_limit_scales_like_one_over_s(reach_marches):
     """d/(W/sigma) - 1 at s = 100 is ten times that at s = 1000 (leading
     order in 1/s), from below the equator to W/sigma 1.8 (phi_liquid 143 deg);
-    the 1/s^2 term allows 8-12.  And the issue's bound: d within 4% of W/sigma
-    at s = 100 up to there."""
+    the 1/s^2 term allows 8-12.  And d within 4% of W/sigma at s = 100 up
+    to there."""
     dev = {}
     w = np.array([0.5, 1.0, 1.4, 1.8])
     for s, r in reach_marches.items():

@@ -372,7 +372,7 @@ def test_api_answers_like_the_command_line():
                               "10e-6", "--json"])
     row = json.loads(out.output)
     assert r.d == row["d"] and r.a == row["a"] and r.phi == row["phi_deg"]
-    assert r.regime == row["regime"] == "transition" and r.source.startswith("FE table ")
+    assert r.regime == row["regime"] == "transition" and r.source == str(shipped_table())
     assert "d = 2.128e-06 m" in runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04",
                                                      "-E", "85e3", "-R", "10e-6"]).output
 

@@ -4,8 +4,8 @@ surface with known W and sigma plus 3% noise.
     python data/examples/make_example.py            # from the repository root
 
 Three gels (E = 85, 250, 500 kPa), ten glass beads each, R log-spaced from
-3 to 30 um, W = 60 mN/m, sigma = 40 mN/m on every gel (the values of the
-issue; Xu et al. fitted 52-64 and 32-43 mN/m to Style et al.'s data).  d
+3 to 30 um, W = 60 mN/m, sigma = 40 mN/m on every gel (Xu et al. fitted
+52-64 and 32-43 mN/m to Style et al.'s data).  d
 and a are the shipped table's answers (contactst._query) times (1 + 0.03
 eps), eps standard normal from numpy's default_rng(SEED), drawn gel by gel
 (all d, then all a).  --soft adds Style et al.'s softest gel, E = 3 kPa,
