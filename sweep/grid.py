@@ -170,7 +170,7 @@ PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 
 # one between each pair, roughly; s = 1.5 sits across the seam of growth
 # 'auto' (loading at s = 1, rolling at s = 2)
 PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
-PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle (issue 6)
+PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 
 

@@ -1,4 +1,4 @@
-"""Peer benchmark (issue 8): a flat punch on an incompressible neo-Hookean
+"""Peer benchmark: a flat punch on an incompressible neo-Hookean
 block, solved by contactst's kernels and by NGSolve side by side, one core.
 
     OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 python benchmarks/peer/punch.py \
@@ -20,9 +20,9 @@ The problem (both codes, the same mesh, the same quadrature, the same Newton)
   surface z = 0 (n cells, same ratio, the smallest at z = 0).  n = 50 gives
   2 n^2 = 5,000 triangles, 2,601 vertices, 10,201 P2 nodes and
   2 x 10,201 + 2,601 = 23,003 unknowns in all (22,600 after the 403 Dirichlet
-  dofs are removed).  (The issue says "graded 30 x 30" and "~23k unknowns";
-  30 x 30 cells give only 8,403 unknowns, so the cell count is chosen for the
-  unknowns: `--n 30` runs the 30 x 30 mesh.)
+  dofs are removed).  (A graded 30 x 30 mesh gives only
+  8,403 unknowns; the cell count is chosen for about 23k unknowns: `--n 30`
+  runs the 30 x 30 mesh.)
 - Material: incompressible neo-Hookean, mixed (Taylor-Hood P2 displacement
   u = (u_r, u_z), P1 pressure),
 
