@@ -267,24 +267,6 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     return res
 
 
-def fit_gels(beads: Beads, surface: Surface, shared: bool = False, **kw):
-    """One fit per gel label (each its own W and sigma), or one for all
-    (`shared`), in the order the gels first appear: (results, failures),
-    failures a list of (gel, FitError) for gels the table cannot fit.  Bad
-    input (BadData) in any gel is raised."""
-    if shared:
-        return [fit_beads(beads, surface, **kw)], []
-    out, failed = [], []
-    for g in dict.fromkeys(beads.gel.tolist()):
-        try:
-            out.append(fit_beads(beads.select(beads.gel == g), surface, **kw))
-        except BadData as err:
-            raise BadData(f"gel {g!r}: {err}" if g else str(err)) from None
-        except FitError as err:
-            failed.append((g, err))
-    return out, failed
-
-
 # ---------------------------------------------------------------- pieces
 
 @dataclass

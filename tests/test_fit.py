@@ -22,8 +22,7 @@ import pytest
 from typer.testing import CliRunner
 
 from contactst.cli.main import app
-from contactst._fit.core import (MIN_BEADS, BadData, Surface, fit_beads, fit_gels,
-                                fitted_curves)
+from contactst._fit.core import MIN_BEADS, BadData, Surface, fit_beads, fitted_curves
 from contactst._fit.data import Beads, read_beads
 from contactst._fit.synthetic import synthetic_beads
 from contactst._query.interpolant import INSIDE, Interpolant, build_grid
@@ -224,9 +223,11 @@ def test_several_gels_each_or_shared(interp, surface):
         b.gel[:] = g
     allb = type(parts[0])(*(np.concatenate([getattr(p, k) for p in parts])
                             for k in parts[0].__dataclass_fields__))
-    each, failed = fit_gels(allb, surface)
-    assert [r.gels for r in each] == [["A"], ["B"], ["C"]] and not failed
-    (shared,), _ = fit_gels(allb, surface, shared=True)
+    from contactst._fit import fit
+
+    each = [fit(allb, gel=g) for g in allb.gels]
+    assert [r.gels for r in each] == [["A"], ["B"], ["C"]]
+    shared = fit(allb, shared=True)
     assert shared.gels == ["A", "B", "C"] and shared.n_used == 30
     assert abs(shared.W / W_TRUE - 1) < 0.05
     assert inside(shared.ci["W"], W_TRUE) and inside(shared.ci["sigma"], SIGMA_TRUE)
