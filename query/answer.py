@@ -18,7 +18,7 @@ FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
 # elasticity no longer holds the sphere: in the liquid limit eq (12) is
 # d/R = W/sigma, and this is Young's bound W/sigma >= 2.
 ENGULFED_DEPTH = 2.0
-EXTRAPOLATE_HINT = "extrapolate to answer with eqs 12-13"
+EXTRAPOLATE_HINT = "--extrapolate, or extrapolate=True in Python, answers with eqs 12-13"
 
 
 def check_value(field: str, value: float) -> str | None:

@@ -109,3 +109,23 @@ def test_figures_draw_without_pyplot_and_write_stable_pngs(tmp_path):
     a, b = (tmp_path / "a.png").read_bytes(), (tmp_path / "b.png").read_bytes()
     assert a == b and a[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"Software" not in a and b"Matplotlib" not in a
+
+
+def test_make_figures_reads_the_table_and_only_make_table_sweeps():
+    """`make figures` draws from the shipped table whatever the files' times
+    (a fresh clone writes them in any order; both targets are phony, so no
+    file's time enters): no sweep, no write to the table; `make table` is
+    the one target that sweeps."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    if shutil.which("make") is None:
+        pytest.skip("no make")
+    root = Path(__file__).parents[1]
+    dry = lambda target: subprocess.run(["make", "-n", target], cwd=root, capture_output=True,  # noqa: E731
+                                        text=True, check=True).stdout
+    figures = dry("figures")
+    assert "contactst figures --table data/contactst-table.h5" in figures
+    assert "sweep" not in figures and "mv " not in figures
+    assert "sweep --preset published" in dry("table")
