@@ -96,13 +96,14 @@ def query(
                              for name, (d, a) in closed_forms(row["W_over_muR"], row["s"]).items()}
         if as_json:
             typer.echo(json.dumps(row))
+        elif row["error"]:
+            # No answer: the inputs and the error as one text on stderr, the
+            # error on a line of its own; stdout carries answers only.
+            typer.echo(_human(row, res, E is not None, tab.path) + f"\nerror: {row['error']}",
+                       err=True)
         else:
             typer.echo(_human(row, res, E is not None, tab.path))
         if row["error"]:
-            if not as_json:
-                # the answer's lines first, whole, then the error on a line of its own
-                sys.stdout.flush()
-                typer.echo(f"error: {row['error']}", err=True)
             raise typer.Exit(1)
         return
 

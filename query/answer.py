@@ -57,6 +57,7 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     # Valid inputs can still over- or underflow here (mu R = 0 in floating
     # point): such rows are answered with an error, not passed on as NaN.
     unusable = ~(np.isfinite(X) & (X > 0) & np.isfinite(s) & (s >= 0))
+    X_in, s_in = X, s  # reported as computed (inf, 0 or NaN where unusable)
     X = np.where(unusable, 1.0, X)
     s = np.where(unusable, 0.0, s)
     with np.errstate(divide="ignore"):
@@ -94,8 +95,8 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     phi = np.where(failed, np.nan, phi)
     share = surface_share(X, s, d)
     reg = np.where(failed, None, regime(np.nan_to_num(share))).astype(object)
-    return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "phi_deg": phi, "W_over_muR": X,
-            "W_over_sigma": Y, "s": s, "surface_share": share, "regime": reg,
+    return {"d": d * R, "a": a * R, "d_over_R": d, "a_over_R": a, "phi_deg": phi,
+            "W_over_muR": X_in, "W_over_sigma": Y, "s": s_in, "surface_share": share, "regime": reg,
             "source": np.where(failed, None, source), "limit": code, "error": errors}
 
 

@@ -26,8 +26,9 @@ OUTSIDE_CHOICES = ("raise", "mask")
 
 class OutsideTableError(ValueError):
     """A query the table has no answer for: past one of its limits (the
-    message names the limit, the nearest valid value and its unit) or, with
-    extrapolation, where eq (12) finds no contact short of engulfment.
+    message names the limit, the nearest valid value and its unit), with
+    extrapolation where eq (12) finds no contact short of engulfment, or
+    where W/(mu R) or sigma/(mu R) over- or underflows in floating point.
 
     Attributes: `reasons`, the message of every such query (flat order), and
     `index`, the flat index of the first."""

@@ -346,20 +346,24 @@ def test_engulfment_bound_is_youngs_in_the_liquid_limit():
 # ---------------------------------------------------------------- the human output's lines
 
 def test_human_error_stands_on_its_own_line():
-    """The answer's lines, then 'error: ...' on a line of its own, in the
-    test runner and from the shell with stderr merged into stdout."""
+    """No answer: the inputs and then 'error: ...' on a line of its own, all
+    on stderr (stdout carries answers only), so that however the two
+    streams are joined (the test runner, 2>&1, or stdout stripped of its
+    last newline and stderr appended) the error never runs into a line."""
     args = ["query", "-W", "1.0", "--sigma", "0.01", "--mu", "1e3", "-R", "1e-5"]
     out = runner.invoke(app, args)
-    assert out.exit_code == 1
-    assert out.stdout.endswith("\n") and out.stderr.startswith("error: ")
-    lines = out.output.splitlines()
+    assert out.exit_code == 1 and out.stdout == ""
+    lines = out.stderr.splitlines()
+    assert lines[0].startswith("inputs: W = 1 N/m")
     assert lines[1].startswith("dimensionless:") and lines[1].endswith("W/sigma = 100")
     assert lines[2].startswith("error: W/(mu R) = 100: contact beyond the largest computed")
-    shell = subprocess.run([sys.executable, "-m", "contactst.cli.main"] + args,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    assert shell.returncode == 1
-    lines = shell.stdout.splitlines()
-    assert lines[-2].endswith("W/sigma = 100") and lines[-1].startswith("error: W/(mu R) = 100")
+    merged = subprocess.run([sys.executable, "-m", "contactst.cli.main"] + args,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert merged.returncode == 1
+    assert merged.stdout.splitlines()[1:3] == lines[1:3]
+    apart = subprocess.run([sys.executable, "-m", "contactst.cli.main"] + args,
+                           capture_output=True, text=True)
+    assert (apart.stdout.rstrip() + apart.stderr).splitlines()[1:3] == lines[1:3]
 
 
 # ---------------------------------------------------------------- the Python API
