@@ -24,7 +24,7 @@ nav:
   - Changelog: changelog.md
 
 # numbers.py renders {{ number(...) }} from committed result files;
-# hooks.py renders {{ cli_help(...) }} and {{ include(...) }}.
+# hooks.py renders {{ cli_help(...) }}, {{ include(...) }} and {{ run(...) }}.
 hooks:
   - docs/numbers.py
   - docs/hooks.py
@@ -39,3 +39,6 @@ markdown_extensions:
   - toc:
       permalink: true
   - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true

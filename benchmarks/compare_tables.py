@@ -4,8 +4,9 @@ numbers to solver tolerance.
     python benchmarks/compare_tables.py A.h5 B.h5 [--rtol 1e-6]
 
 Prints, per march, the largest relative difference of a/R, d/R, W/(mu R)
-and Gamma; exits 1 if the grids or statuses differ or a difference exceeds
-rtol.  (`make table-check` recomputes the published table and runs this
+and Gamma, and how many of those values differ at all (0: bitwise equal);
+exits 1 if the grids or statuses differ or a difference exceeds rtol
+(--rtol 0: bitwise).  (`make table-check` recomputes the published table and runs this
 against the shipped one.)
 """
 
@@ -44,15 +45,17 @@ def compare(a_path: str, b_path: str, rtol: float) -> bool:
                     print(f"{line}: {ga['phi'].shape[0]} vs {gb['phi'].shape[0]} contact sizes")
                     ok = False
                     continue
-                worst = {}
+                worst, differ = {}, 0
                 for f in FIELDS:
                     x, y = ga[f][()], gb[f][()]
                     fin = np.isfinite(x) & np.isfinite(y)
                     worst[f] = float(np.max(np.abs(y[fin] / x[fin] - 1))) if fin.any() else 0.0
-                bad = max(worst.values()) > rtol
+                    differ += int(np.sum(~((x == y) | (np.isnan(x) & np.isnan(y)))))
+                bad = max(worst.values()) > rtol or (rtol == 0 and differ > 0)
                 ok &= not bad
                 print(f"{line}, {ga['phi'].shape[0]} sizes, max rel diff "
-                      + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()) + ("  <-- over rtol" if bad else ""))
+                      + ", ".join(f"{k} {v:.1e}" for k, v in worst.items())
+                      + f"; {differ} values differ" + ("  <-- over rtol" if bad else ""))
     return ok
 
 

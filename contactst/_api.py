@@ -163,7 +163,7 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
     >>> summary = contactst.sweep(out, s=[1.0, 10.0], a_max=0.3, mesh_ratio=1.2, jobs=1)
     >>> len(summary.finished), [r["status"] for r in summary.finished]
     (2, ['complete', 'complete'])
-    >>> contactst.Table(out).s_values
+    >>> tuple(float(s) for s in contactst.Table(out).s)
     (1.0, 10.0)
     """
     if spec is None:

@@ -5,6 +5,8 @@
   the commands.  Typer's plain (non-rich) output, 88 columns wide.
 * ``{{ include("CHANGELOG.md") }}`` becomes that file's text (path relative to
   the repository root), its first heading dropped.
+* ``{{ run("examples/ex02_query.py") }}`` becomes the script and what it prints,
+  run at build time, so the output shown is the output the code gives.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pathlib import Path
 
 CLI_HELP = re.compile(r"\{\{\s*cli_help\(\"(?P<cmd>[a-z]*)\"\)\s*\}\}")
 INCLUDE = re.compile(r"\{\{\s*include\(\"(?P<path>[^\"]+)\"\)\s*\}\}")
+RUN = re.compile(r"\{\{\s*run\(\"(?P<path>[^\"]+)\"\)\s*\}\}")
 
 _RUN = "import sys; from contactst.cli.main import app; app(prog_name='contactst')"
 
@@ -33,7 +36,15 @@ def include(path: Path) -> str:
     return re.sub(r"\A# [^\n]*\n+", "", text)
 
 
+def run(path: Path) -> str:
+    out = subprocess.run([sys.executable, str(path)], capture_output=True, text=True,
+                         check=True, cwd=path.parent.parent).stdout
+    return (f"```python\n{path.read_text().rstrip()}\n```\n\nprints\n\n"
+            f"```text\n{out.rstrip()}\n```")
+
+
 def on_page_markdown(markdown, page, config, files):
     root = Path(config.config_file_path).resolve().parent
     markdown = CLI_HELP.sub(lambda m: cli_help(m["cmd"]), markdown)
+    markdown = RUN.sub(lambda m: run(root / m["path"]), markdown)
     return INCLUDE.sub(lambda m: include(root / m["path"]), markdown)

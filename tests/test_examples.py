@@ -35,3 +35,15 @@ def test_past_the_equator_meets_the_liquid_limit():
 def test_sweep_on_a_dask_cluster(tmp_path):
     pytest.importorskip("distributed")
     assert abs(load("ex04_dask_sweep").main(str(tmp_path / "d.h5"))) < 0.05
+
+
+def test_query_from_python_near_eq12():
+    # in the transition Style et al.'s interpolation is within a few percent
+    # of the large-deformation FE (0.9% for this bead)
+    assert abs(load("ex02_query").main()) < 0.03
+
+
+def test_fit_intervals_contain_the_truth():
+    ex = load("ex03_fit")
+    (w_lo, w_hi), (s_lo, s_hi) = ex.main()
+    assert w_lo < ex.TRUE_W < w_hi and s_lo < ex.TRUE_SIGMA < s_hi
