@@ -16,7 +16,7 @@ TABLE_GRID := data/contactst-table.grid.npz
 TABLE_WORK := data/.contactst-table.work.h5
 
 .PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check \
-	query-grid figures
+	query-grid figures docs
 
 install:
 	$(PYTHON) -m pip install -e '.[test,plot]'
@@ -80,8 +80,15 @@ table-check:
 	echo "make table-check: sweep $$(( $$(date +%s) - t0 )) s wall"; \
 	$(PYTHON) benchmarks/compare_tables.py $(TABLE) $(TABLE_CHECK)
 
-# From the shipped table as it is; the PNGs carry no version metadata, so
-# the same table and code give the committed bytes.
+# The documentation site, strictly (broken links, missing files and stale
+# README numbers fail), and README's rendered numbers against their files.
+docs:
+	$(PYTHON) docs/numbers.py --check README.md
+	$(PYTHON) -m mkdocs build --strict
+
+# From the shipped table as it is (and deformed.png from three coarse
+# marches); the PNGs carry no version metadata, so the same table and code
+# give the committed bytes.
 figures:
 	@t0=$$(date +%s); $(CONTACTST) figures --table $(TABLE) --out docs/figures && \
 	echo "make figures: $$(( $$(date +%s) - t0 )) s wall"
