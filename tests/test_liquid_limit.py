@@ -36,7 +36,12 @@ def test_large_s_marches_extrapolate_onto_the_liquid_limit_past_the_equator(s_mi
 
 
 def reach_march(s):
-    return run_march(s, 150.0, SolverOptions(mesh=REACH_MESH, growth="rolling"))
+    """A coarse-tip march past the equator, with min J at the P2 nodes of
+    every recorded state (through the march's on_size hook)."""
+    nodal_J = []
+    r = run_march(s, 150.0, SolverOptions(mesh=REACH_MESH, growth="rolling"),
+                  on_size=lambda hs, st, size: nodal_J.append(hs.bulk.min_nodal_jacobian(st.x)))
+    return r, np.asarray(nodal_J)
 
 
 @pytest.fixture(scope="module")
@@ -45,18 +50,18 @@ def reach_marches():
 
 
 def test_s1000_meets_the_liquid_limit_to_146_degrees(reach_marches):
-    r = reach_marches[1000.0]
+    r, nodal_J = reach_marches[1000.0]
     w = r.W_over_sigma
     past = np.degrees(r.phi) > 90  # three states: 99, 119, 146 deg
     assert np.degrees(r.phi[-1]) > 145 and w[-1] > 1.8
-    assert np.all(r.quality[:, 1] > 0)  # no state folded at a P2 node
+    assert np.all(nodal_J > 0)  # no state folded at a P2 node
     # order 1/s off the limit: 0.34% in d at s = 1000
     assert np.max(np.abs(r.d_over_R[past] / liquid_depth(w[past]) - 1)) < 5e-3
     phi_liq = np.degrees(np.arccos(1 - w[past]))
     assert np.max(np.abs(np.degrees(r.phi[past]) - phi_liq)) < 0.6
     assert np.max(np.abs(r.a_over_R[past] / liquid_contact_radius(w[past]) - 1)) < 1.5e-2
     # energy: the rolling work against the stored energy, to the last state
-    assert np.max(np.abs(r.gamma_work[past] / r.gamma_energy[past] - 1)) < 5e-3
+    assert np.max(np.abs(r.Gamma_work[past] / r.Gamma[past] - 1)) < 5e-3
 
 
 def test_departure_from_the_liquid_limit_scales_like_one_over_s(reach_marches):
@@ -66,7 +71,7 @@ def test_departure_from_the_liquid_limit_scales_like_one_over_s(reach_marches):
     to there."""
     dev = {}
     w = np.array([0.5, 1.0, 1.4, 1.8])
-    for s, r in reach_marches.items():
+    for s, (r, _) in reach_marches.items():
         ok = np.isfinite(r.G) & (r.W_over_sigma > 0.1)
         dev[s] = PchipInterpolator(r.W_over_sigma[ok], r.d_over_R[ok])(w) / w - 1
     ratio = dev[100.0] / dev[1000.0]
