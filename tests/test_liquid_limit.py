@@ -7,7 +7,7 @@ At finite s the FE sits off it by order 1/s, as eq (12)'s elastic term says
 ways: the table's large-s marches extrapolated in 1/s land on it, a march at
 s = 1000 meets it directly, and the departure scales like 1/s between
 s = 100 and 1000.  Those two marches run on a coarser mesh (q = 1.12):
-its larger cells at the contact line fold later (docs/past-equator-notes.md,
+its larger cells at the contact line fold later (research/past-equator-notes.md,
 section 10), so it reaches 146 deg with every state unfolded."""
 
 import numpy as np
