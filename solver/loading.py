@@ -113,10 +113,16 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
                 prev = here
                 k += 1
                 continue
-            check = len(sizes) % options.energy_check_every == 0
+            check = (len(sizes) % options.energy_check_every == 0
+                     or options.tension_samples > 0)
             unloaded, deltas, loads, w_unload, its, n_fact = _unloading_curve(
                 hs, bonds, here, options.unload_samples, check, solve_kw)
             check_no_penetration(hs, unloaded, nodes[k + 1:])
+            t_delta, t_P, t_its, t_fact = _tension_curve(
+                hs, bonds, unloaded, loaded.delta - unloaded.delta, options.tension_samples,
+                solve_kw)
+            its += t_its
+            n_fact += t_fact
             its += carry_its + loaded.iterations
             n_fact += carry_fact + loaded.factorizations + 1
             carry_its = carry_fact = 0
@@ -128,7 +134,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             phi=phi, a_over_R=offset[0], d_raw=unloaded.delta, Gamma=hs.energy(unloaded.x),
             Gamma_work=w_load + w_unload, load_delta=loaded.delta, load_P=loaded.load,
             unload_delta=deltas, unload_P=np.asarray(loads, dtype=float),
-            profile_r=pr[:, 0], profile_z=pr[:, 1], newton_iterations=its,
+            tension_delta=t_delta, tension_P=t_P, profile_r=pr[:, 0], profile_z=pr[:, 1], newton_iterations=its,
             factorizations=n_fact))
         prev = here
         if on_size is not None:
@@ -190,6 +196,39 @@ def _unloading_curve(hs: HalfSpace, bonds: BondedSet, loaded: PathPoint, ns: int
     else:
         w_unload = simpson(deltas, np.asarray(loads))
     return unloaded, deltas, loads, w_unload, its, n_fact
+
+
+# How far below its unloaded state a contact's fixed-contact curve is pulled,
+# in units of its loading stroke delta_load - delta_0.  Small-strain JKR puts
+# the pull-off under displacement control at 5 strokes below the unloaded
+# state of the contact size it happens at (P = -5 P_load there); 10 gives the
+# curve on both sides of it (contacts down to a0/5 at W, JKR's a0).
+TENSION_DEPTH = 10.0
+
+
+def _tension_curve(hs: HalfSpace, bonds: BondedSet, unloaded: State, stroke: float, m: int,
+                   solve_kw: dict):
+    """The fixed-contact curve below the unloaded state: m states at equal
+    steps of delta down to TENSION_DEPTH strokes below it, the sphere pulled
+    (P < 0).  Where one cannot be solved (the gel necks, a cell inverts) it
+    and the deeper ones are NaN.  Returns their deltas, loads, and the Newton
+    iterations and factorisations spent."""
+    deltas = unloaded.delta - TENSION_DEPTH * stroke * np.arange(1, m + 1) / max(m, 1)
+    loads = np.full(m, np.nan)
+    its = n_fact = 0
+    state = unloaded
+    for j, dj in enumerate(deltas):
+        lu = state.lu
+        rate = lu.path_rate(hs.n_dofs, hs.n_nodes) if lu is not None else 0.0
+        try:
+            state = _at_depth(hs, bonds, state.x + (dj - state.delta) * rate, dj, state, None,
+                              solve_kw, max_substeps=8)
+        except ConvergenceError:
+            break
+        loads[j] = state.load
+        its += state.iterations
+        n_fact += state.factorizations
+    return deltas, loads, its, n_fact
 
 
 def _touch(hs: HalfSpace, bonds: BondedSet, node: int, start: State, guess, lu,

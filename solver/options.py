@@ -58,6 +58,12 @@ class SolverOptions:
         Growth 'loading': sample the unloading curve (for Gamma_work, the
         energy check) at every n-th recorded size only; the others carry
         Gamma_work = NaN.  The states, G and d do not depend on it.
+    tension_samples : int
+        Growth 'loading': 0 (the default), or the number of states sampled
+        on each contact size's fixed-contact curve below its unloaded state,
+        pulled into tension (to loading.TENSION_DEPTH times the contact's
+        loading stroke), for the equilibria under load (solver/under_load.py).  With
+        it the unloading curve is sampled at every size.
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -70,6 +76,7 @@ class SolverOptions:
     growth: str = "loading"
     record_every: int = 1
     energy_check_every: int = 4
+    tension_samples: int = 0
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -116,5 +123,10 @@ def check(options: SolverOptions) -> None:
         # rolling records every edge: its cost is the roll, not an unloading
         # ('auto' applies record_every to its loading marches)
         raise ValueError("record_every applies to growth 'loading' (and auto's loading) only")
+    if not (isinstance(options.tension_samples, int) and options.tension_samples >= 0):
+        raise ValueError(f"tension_samples must be an integer >= 0, got {options.tension_samples!r}")
+    if options.tension_samples and options.growth == "rolling":
+        raise ValueError("tension_samples applies to growth 'loading' (the contact made under "
+                         "load) only")
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")

@@ -34,6 +34,8 @@ class ContactSize:
     load_P: float               # P there (0 at zero-load growth)
     unload_delta: np.ndarray
     unload_P: np.ndarray
+    tension_delta: np.ndarray   # the fixed-contact curve below the unloaded state
+    tension_P: np.ndarray       # (empty unless SolverOptions.tension_samples; NaN past its end)
     profile_r: np.ndarray       # unloaded surface profile, current r and z
     profile_z: np.ndarray
     newton_iterations: int      # since the last recorded size
@@ -68,6 +70,8 @@ class MarchResult:
     load_P: np.ndarray
     unload_delta: np.ndarray   # (n, k): loaded to unloaded; k = 0 at zero-load growth
     unload_P: np.ndarray
+    tension_delta: np.ndarray  # (n, m): unloaded into tension, m = SolverOptions.tension_samples
+    tension_P: np.ndarray
     profiles_r: np.ndarray     # (n, m) unloaded surface profile, current r
     profiles_z: np.ndarray
     newton_iterations: np.ndarray
@@ -106,7 +110,7 @@ class MarchResult:
 STORED = ("phi", "a_over_R", "area", "d_over_R", "d_raw", "d_noise", "W_over_muR",
           "W_over_sigma", "Gamma", "Gamma_work", "G", "G_noise", "newton_iterations",
           "factorizations", "load_delta", "load_P", "unload_delta", "unload_P",
-          "profiles_r", "profiles_z")
+          "tension_delta", "tension_P", "profiles_r", "profiles_z")
 
 
 def assemble(sizes: list[ContactSize], *, s: float, n_dofs: int, options: dict,
@@ -135,7 +139,8 @@ def assemble(sizes: list[ContactSize], *, s: float, n_dofs: int, options: dict,
         d_raw=d_raw, d_noise=d_noise, G_noise=G_noise, Gamma=Gamma,
         Gamma_work=column("Gamma_work"), G=G, load_delta=column("load_delta"),
         load_P=column("load_P"), unload_delta=block("unload_delta"),
-        unload_P=block("unload_P"), profiles_r=block("profile_r"),
+        unload_P=block("unload_P"), tension_delta=block("tension_delta"),
+        tension_P=block("tension_P"), profiles_r=block("profile_r"),
         profiles_z=block("profile_z"),
         newton_iterations=column("newton_iterations", float).astype(int),
         factorizations=column("factorizations", float).astype(int),

@@ -207,7 +207,8 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
         sizes.append(ContactSize(
             phi=phi, a_over_R=bonds.offsets[-1][0], d_raw=state.delta,
             Gamma=hs.energy(state.x), Gamma_work=work, load_delta=state.delta, load_P=0.0,
-            unload_delta=no_curve, unload_P=no_curve, profile_r=pr[:, 0], profile_z=pr[:, 1],
+            unload_delta=no_curve, unload_P=no_curve, tension_delta=no_curve,
+            tension_P=no_curve, profile_r=pr[:, 0], profile_z=pr[:, 1],
             newton_iterations=its, factorizations=n_fact))
         if on_size is not None:
             on_size(hs, state, sizes[-1])

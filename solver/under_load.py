@@ -1,0 +1,211 @@
+"""Equilibrium under load, from a march's fixed-contact curves.
+
+Every contact size k of a loading march is a fixed bonded set, and the march
+samples its curve P_k(delta) at fixed contact: from the loaded state where
+the contact was made, through the unloaded state (P = 0, where the stored
+energy is Gamma_k), and, with SolverOptions.tension_samples, into tension.
+Along it dU/d(delta) = P, so the stored energy of every state is
+
+    U_k(delta) = Gamma_k + int_{delta_0,k}^{delta} P_k d(delta').
+
+With the work of adhesion W, the potential energy under displacement
+control is U - W A, and equilibrium is
+
+    G(delta, A) = dU/dA at fixed delta = W.
+
+Under load control the potential is U - P delta - W A, whose derivative in
+A at fixed P is the same dU/dA at fixed delta (dU/d delta = P): a state is
+in equilibrium under both controls alike, only its stability differs.
+
+dU/dA is not taken from U itself: at fixed delta, U_j(delta) over the sizes
+j is dominated by how far each is from its own unloaded state and curves
+too fast for a fit over neighbouring sizes (13% off on q = 1.15).  Instead,
+with each curve in its own scaled coordinate xi = (delta - delta_0(A)) / L(A)
+(L the contact's loading stroke, delta_load - delta_0, so every size is
+sampled over the same xi in [-TENSION_DEPTH, 1]) and p(xi, A) its load,
+
+    G(delta, A) = G_0(A) - delta_0'(A) p - L'(A) [xi p - int_0^xi p dxi']
+                  + L(A) int_0^xi dp/dA|_xi' dxi',
+
+exact for smooth curves (differentiate U = Gamma + L int_0^xi p dxi' in A at
+fixed delta).  G_0 = dGamma/dA is the zero-load table's own G, so at P = 0
+this is that table; delta_0' and L' come from the same local log-log fits
+over 2 HALF_WINDOW + 1 sizes as G_0 (release_rate.py), and dp/dA at fixed xi
+from such a fit of the secant stiffness p / xi, which is positive and
+power-law-like in A.  For a given W, each size then gives the xi at which
+G = W: the equilibrium curve (a, delta, P) parametrised by the contact
+size.  Pull-off under load control is its most tensile P; under
+displacement control, its smallest delta.
+
+Dimensionless as the march: lengths over R, P over mu R^2, W over mu R.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.optimize import brentq
+
+from .records import MarchResult
+from .release_rate import HALF_WINDOW, local_loglog_fit
+
+
+@dataclass(frozen=True)
+class LoadCurve:
+    """The equilibrium curve at one W/(mu R), one point per contact size."""
+
+    W_over_muR: float
+    a_over_R: np.ndarray
+    phi: np.ndarray          # contact-line polar angle, rad
+    delta: np.ndarray        # the sphere's approach over R (its lowest point's depth)
+    P: np.ndarray            # load over mu R^2 (negative: pulled)
+
+    def pull_off_load_control(self) -> tuple[float, float]:
+        """The most tensile load on the curve and the contact radius there
+        (a cubic spline through the sizes about the minimum)."""
+        return _extremum(self.a_over_R, self.P)
+
+    def pull_off_displacement_control(self) -> tuple[float, float, float]:
+        """The smallest approach on the curve, the contact radius and load there."""
+        delta_min, a = _extremum(self.a_over_R, self.delta)
+        P = float(np.interp(a, self.a_over_R, self.P))
+        return delta_min, a, P
+
+
+class FixedContactCurves:
+    """The fixed-contact curves of every contact size of a loading march, and
+    the energy release rate G(delta, A) they give (module docstring)."""
+
+    def __init__(self, march: MarchResult, xi_points: int = 81):
+        if march.unload_delta.shape[1] == 0:
+            raise ValueError("equilibria under load need a march grown under load "
+                             "(growth 'loading'), with its fixed-contact curves")
+        if march.tension_delta.shape[1] == 0:
+            raise ValueError("the march has no tension samples: run it with "
+                             "SolverOptions(tension_samples=...)")
+        self.march = march
+        self.A = march.area
+        self.d0 = march.unload_delta[:, -1]
+        self.L = march.unload_delta[:, 0] - self.d0          # the loading stroke
+        d_fit, d_slope, _ = local_loglog_fit(self.A, self.d0)
+        L_fit, L_slope, _ = local_loglog_fit(self.A, self.L)
+        self.d0_rate = d_fit / self.A * d_slope               # d delta_0 / dA
+        self.L_rate = L_fit / self.A * L_slope                # dL/dA
+        self.xi_points = xi_points
+        self.curves = [self._curve(k) for k in range(march.phi.size)]
+
+    def _curve(self, k: int):
+        """The load of size k as a spline in xi, with the xi range sampled."""
+        m = self.march
+        d = np.concatenate([m.tension_delta[k], m.unload_delta[k]])
+        P = np.concatenate([m.tension_P[k], m.unload_P[k]])
+        ok = np.isfinite(d) & np.isfinite(P)
+        xi = (d[ok] - self.d0[k]) / self.L[k]
+        order = np.argsort(xi)
+        xi, P = xi[order], P[ok][order]
+        if xi.size < 4 or np.any(np.diff(xi) <= 0) or not xi[0] < 0 < xi[-1]:
+            return None
+        return CubicSpline(xi, P)
+
+    def _window(self, k: int):
+        lo, hi = k - HALF_WINDOW, k + HALF_WINDOW + 1
+        if lo < 0 or hi > len(self.curves) or not np.isfinite(self.march.G[k]):
+            return None
+        if any(self.curves[j] is None for j in range(lo, hi)):
+            return None
+        return range(lo, hi)
+
+    def release_rate_curve(self, k: int):
+        """xi grid, G on it and the load p on it, at contact size k (None
+        where the neighbours needed for the fits are missing)."""
+        window = self._window(k)
+        if window is None:
+            return None
+        xi_lo = max(self.curves[j].x[0] for j in window)
+        xi_hi = min(self.curves[j].x[-1] for j in window)
+        n = self.xi_points
+        xi = np.unique(np.concatenate([np.linspace(xi_lo, 0, n), np.linspace(0, xi_hi, n)]))
+        zero = int(np.nonzero(xi == 0)[0][0])
+        A = self.A[list(window)]
+        secant = np.empty((len(window), xi.size))
+        for i, j in enumerate(window):
+            c = self.curves[j]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                secant[i] = c(xi) / xi
+            secant[i, zero] = c(0.0, 1)   # the tangent stiffness at the unloaded state
+        if not np.all(secant > 0):
+            return None  # a softening curve: not power-law-like, no fit
+        # d secant/dA at fixed xi: the local quadratic of ln secant in ln A
+        t = np.log(A / self.A[k])
+        coef = np.polynomial.polynomial.polyfit(t, np.log(secant), 2)   # (3, n_xi)
+        dp_dA = xi * np.exp(coef[0]) * coef[1] / self.A[k]
+        J = _cumulative_from(xi, dp_dA, zero)                    # int_0^xi dp/dA
+        c = self.curves[k]
+        p = c(xi)
+        Q = c.antiderivative()(xi) - c.antiderivative()(0.0)    # int_0^xi p
+        G = (self.march.G[k] - self.d0_rate[k] * p - self.L_rate[k] * (xi * p - Q)
+             + self.L[k] * J)
+        return xi, G, p
+
+    def release_rate(self, k: int, delta: float) -> float:
+        """G = dU/dA at fixed delta, at contact size k (NaN where not formed)."""
+        curve = self.release_rate_curve(k)
+        if curve is None:
+            return np.nan
+        xi, G, _ = curve
+        x = (delta - self.d0[k]) / self.L[k]
+        return float(np.interp(x, xi, G, left=np.nan, right=np.nan))
+
+    def equilibrium_curve(self, W_over_muR: float) -> LoadCurve:
+        """At every contact size, the delta at which G = W (where one exists
+        in the sampled range), and the load there."""
+        w = float(W_over_muR)
+        if not (np.isfinite(w) and w > 0):
+            raise ValueError(f"W/(mu R) must be a positive number, got {W_over_muR}")
+        keep, deltas, loads = [], [], []
+        for k in range(len(self.curves)):
+            curve = self.release_rate_curve(k)
+            if curve is None:
+                continue
+            xi, G, p = curve
+            # G falls as the sphere is pushed in at fixed contact: the root
+            # nearest the unloaded state is the equilibrium of this size
+            f = G - w
+            change = np.nonzero(np.sign(f[:-1]) != np.sign(f[1:]))[0]
+            if change.size == 0:
+                continue
+            i = change[np.argmin(np.abs(xi[change]))]
+            spline = CubicSpline(xi, f)
+            x = brentq(spline, xi[i], xi[i + 1], xtol=1e-14)
+            keep.append(k)
+            deltas.append(self.d0[k] + x * self.L[k])
+            loads.append(float(self.curves[k](x)))
+        keep = np.asarray(keep, int)
+        m = self.march
+        return LoadCurve(W_over_muR=w, a_over_R=m.a_over_R[keep], phi=m.phi[keep],
+                         delta=np.asarray(deltas), P=np.asarray(loads))
+
+
+def _cumulative_from(x: np.ndarray, y: np.ndarray, i0: int) -> np.ndarray:
+    """int_{x[i0]}^{x} y dx at every grid point (trapezoidal rule), signed."""
+    from scipy.integrate import cumulative_trapezoid
+
+    whole = cumulative_trapezoid(y, x, initial=0.0)
+    return whole - whole[i0]
+
+
+def _extremum(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """The minimum of y over x (samples of a smooth curve), refined by a
+    cubic spline through the samples about the smallest one."""
+    if x.size < 3:
+        raise ValueError("too few equilibrium states to locate an extremum")
+    i = int(np.argmin(y))
+    if i == 0 or i == x.size - 1:
+        raise ValueError("the curve's extremum lies at the end of the sampled contact sizes")
+    lo, hi = max(0, i - 3), min(x.size, i + 4)
+    spline = CubicSpline(x[lo:hi], y[lo:hi])
+    grid = np.linspace(x[max(lo, i - 1)], x[min(hi - 1, i + 1)], 2001)
+    j = int(np.argmin(spline(grid)))
+    return float(spline(grid[j])), float(grid[j])
