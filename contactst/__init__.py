@@ -18,6 +18,8 @@ The API:
 - ``solve(s, phi_max_deg)``: one finite element march in dimensionless
   units (s = sigma/(mu R)).
 - ``sweep(output, s=[...])``: marches over a grid of s into an HDF5 file.
+- ``curve(W=, sigma=, R=, mu= | E=)``: the force curve under load, with the
+  pull-off under load and under displacement control.
 
 Names are imported on first use, so ``import contactst`` is quick.
 """
@@ -31,6 +33,8 @@ __version__ = "0.1.0"
 _WHERE = {
     "solve": "contactst._api",
     "sweep": "contactst._api",
+    "curve": "contactst._api",
+    "ForceCurve": "contactst._api",
     "query": "contactst._query",
     "Table": "contactst._query",
     "QueryResult": "contactst._query",

@@ -1,4 +1,5 @@
-"""The write side of the Python API: one march (`solve`) and a sweep (`sweep`).
+"""The write side of the Python API: one march (`solve`), a sweep (`sweep`)
+and a force curve under load (`curve`).
 
 The read side (`query`, `Table`, `fit`) lives with the table reader and the
 fit; ``contactst/__init__.py`` re-exports both.
@@ -6,9 +7,11 @@ fit; ``contactst/__init__.py`` re-exports both.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable
+
+import numpy as np
 
 from contactst._sweep import grid as sweep_grid
 from contactst._sweep.grid import SweepSpec
@@ -179,4 +182,114 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
                      overwrite=overwrite, on_start=on_start, on_record=on_record)
 
 
-__all__ = ["solve", "sweep", "sweep_spec", "MeshOptions", "SolverOptions"]
+
+
+@dataclass(frozen=True)
+class ForceCurve:
+    """The equilibrium force curve of a bead, SI units (m, N), one point per
+    contact size of the march behind it, approach and retract alike.
+
+    `stable_under_load` and `stable_under_displacement` say where a state is
+    stable under that control (dP/da > 0, d delta/da > 0): a retract under
+    load control jumps off at `pull_off_load` (the most tensile load), under
+    displacement control at the smallest approach, `pull_off_delta`.  delta
+    is the sphere's approach from first contact (positive: pushed in)."""
+
+    a: np.ndarray
+    delta: np.ndarray
+    P: np.ndarray
+    stable_under_load: np.ndarray
+    stable_under_displacement: np.ndarray
+    pull_off_load: float          # N
+    pull_off_load_a: float        # m
+    pull_off_delta: float         # m
+    pull_off_delta_load: float    # N, the load where displacement control lets go
+    pull_off_delta_a: float       # m
+    s: float                      # sigma/(mu R), dimensionless
+    W_over_muR: float             # dimensionless
+    W: float
+    sigma: float
+    mu: float
+    R: float
+
+    @property
+    def pull_off_over_piWR(self) -> float:
+        """|P_c| / (pi W R): 1.5 for JKR, 1 in the liquid-like limit (dimensionless)."""
+        return abs(self.pull_off_load) / (np.pi * self.W * self.R)
+
+
+def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
+          phi_max_deg: float | None = None) -> ForceCurve:
+    """The force curve of a sphere on a gel with surface tension: the load P
+    against the approach delta and the contact radius a, with the pull-off
+    under load and under displacement control.
+
+    One FE march under load is run for s = sigma/(mu R), every contact
+    size's fixed-contact curve continued into tension (solver/under_load.py),
+    and the equilibrium W = G found on each.  On the coarse default mesh
+    (q = 1.15) the pull-off at s = 0 is within 1% of JKR's; pass
+    mesh_ratio=1.06 for the converged mesh (minutes).
+
+    Parameters
+    ----------
+    W, sigma : float
+        Work of adhesion and surface tension, N/m.
+    R : float
+        Sphere radius, m.
+    mu, E : float
+        The gel's shear or Young's modulus, Pa (E = 3 mu); one of them.
+    mesh_ratio : float
+        Ring ratio q of the mesh.
+    phi_max_deg : float, optional
+        The largest contact angle marched (default: twice the zero-load
+        contact radius of eqs 12-13, below the equator).
+
+    Examples
+    --------
+    JKR's pull-off, 1.5 pi W R, for a stiff gel (s = 0.003):
+
+    >>> import contactst
+    >>> c = contactst.curve(W=0.02, sigma=0.001, E=1e6, R=1e-3)
+    >>> print(f"{c.pull_off_over_piWR:.2f}")
+    1.49
+    """
+    from contactst._query.api import checked_inputs
+    from contactst.solver.under_load import FixedContactCurves
+    from contactst.theory import style_contact_radius, style_depth
+
+    v = {k: float(np.asarray(x)) for k, x in checked_inputs(W, sigma, R, mu, E).items()}
+    s = v["sigma"] / (v["mu"] * v["R"])
+    w = v["W"] / (v["mu"] * v["R"])
+    if phi_max_deg is None:
+        a0 = float(style_contact_radius(style_depth(w, s), s)) if s > 0 else \
+            float(np.cbrt(9 * np.pi / 8 * w))
+        phi_max_deg = float(np.degrees(np.arcsin(min(0.99, 2.0 * a0))))
+    opts = SolverOptions(mesh=MeshOptions(q=float(mesh_ratio)), tension_samples=8)
+    march = run_march(s, min(phi_max_deg, MAX_PHI_DEG), opts)
+    c = FixedContactCurves(march).equilibrium_curve(w)
+    ended = int(np.sum(~np.isfinite(march.tension_P[:, -1])))
+    why = (f" {ended} of the march's {march.phi.size} contact sizes could not be pulled the "
+           "whole way into tension (a cell at the contact edge nearly inverts under tension)"
+           if ended else "")
+    if c.a_over_R.size < 5:
+        raise ValueError(f"too few equilibrium states under load at s = {s:.3g}, "
+                         f"W/(mu R) = {w:.3g} (dimensionless): {c.a_over_R.size} were formed, "
+                         f"the march reached a/R = {march.a_over_R.max():.3f}."
+                         + why + (f"; the march stopped: {march.failure}" if march.failure else ""))
+    try:
+        P_c, a_c = c.pull_off_load_control()
+        d_min, a_d, P_d = c.pull_off_displacement_control()
+    except ValueError as err:
+        raise ValueError(f"no pull-off at s = {s:.3g}, W/(mu R) = {w:.3g} (dimensionless): "
+                         f"{err}.{why}") from None
+    R_, F = v["R"], v["mu"] * v["R"] ** 2
+    return ForceCurve(
+        a=c.a_over_R * R_, delta=c.delta * R_, P=c.P * F,
+        stable_under_load=np.gradient(c.P, c.a_over_R) > 0,
+        stable_under_displacement=np.gradient(c.delta, c.a_over_R) > 0,
+        pull_off_load=P_c * F, pull_off_load_a=a_c * R_, pull_off_delta=d_min * R_,
+        pull_off_delta_load=P_d * F, pull_off_delta_a=a_d * R_, s=s, W_over_muR=w,
+        W=v["W"], sigma=v["sigma"], mu=v["mu"], R=R_)
+
+
+__all__ = ["solve", "sweep", "sweep_spec", "curve", "ForceCurve", "MeshOptions", "SolverOptions"]

@@ -207,7 +207,7 @@ class Table:
     def query(self, W, sigma, R, *, mu=None, E=None, extrapolate: bool = False,
               outside: Literal["raise", "mask"] = "raise") -> QueryResult:
         """d and a from this table; the arguments are those of `query`."""
-        values = _inputs(W, sigma, R, mu, E)
+        values = checked_inputs(W, sigma, R, mu, E)
         if outside not in OUTSIDE_CHOICES:
             raise ValueError(f"outside must be 'raise' or 'mask', got {outside!r}")
         res = answer(values["W"], values["sigma"], values["mu"], values["R"], self.interpolant,
@@ -310,7 +310,7 @@ def _open(path) -> Table:
     return _OPEN[key]
 
 
-def _inputs(W, sigma, R, mu, E) -> dict:
+def checked_inputs(W, sigma, R, mu, E) -> dict:
     """The inputs as float arrays, mu from E; a ValueError naming any that is
     missing or out of its range."""
     if (mu is None) == (E is None):

@@ -1,0 +1,58 @@
+"""`contactst curve` and contactst.curve: the force curve in SI units, its
+pull-off against JKR's 1.5 pi W R on a stiff gel (s ~ 0), and bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from contactst.cli.main import app
+
+STIFF = ["-W", "0.02", "--sigma", "0.001", "-E", "1e6", "-R", "1e-3"]  # s = 3e-6
+
+
+@pytest.fixture(scope="module")
+def stiff_json():
+    result = CliRunner().invoke(app, ["curve", *STIFF, "--format", "json"])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.output)
+
+
+def test_pull_off_is_jkrs_on_a_stiff_gel(stiff_json):
+    assert stiff_json["pull_off_over_piWR"] == pytest.approx(1.5, rel=0.015)
+    W, R = 0.02, 1e-3
+    assert stiff_json["pull_off_load_N"] == pytest.approx(-1.5 * np.pi * W * R, rel=0.015)
+    # displacement control lets go at a smaller contact and a smaller pull
+    assert stiff_json["pull_off_delta_a_m"] < stiff_json["pull_off_load_a_m"]
+    assert -stiff_json["pull_off_delta_load_N"] < -stiff_json["pull_off_load_N"]
+
+
+def test_stability_follows_the_slopes(stiff_json):
+    rows = stiff_json["curve"]
+    a = np.array([r["a"] for r in rows])
+    P = np.array([r["P"] for r in rows])
+    stable = np.array([r["stable_under_load"] for r in rows])
+    # under load control a state is stable beyond the pull-off contact, not before it
+    assert stable[a > 1.05 * stiff_json["pull_off_load_a_m"]].all()
+    assert not stable[a < 0.95 * stiff_json["pull_off_load_a_m"]].any()
+    assert np.all(np.diff(P[a > stiff_json["pull_off_load_a_m"]]) > 0)
+
+
+def test_csv_has_a_row_per_state(stiff_json):
+    result = CliRunner().invoke(app, ["curve", *STIFF, "--format", "csv"])
+    assert result.exit_code == 0
+    lines = result.output.strip().splitlines()
+    assert lines[0].startswith("a_m,delta_m,P_N")
+    assert len(lines) - 1 == len(stiff_json["curve"])
+
+
+@pytest.mark.parametrize("args, message", [
+    (["-W", "-0.01", "--sigma", "0.01", "-E", "1e5", "-R", "1e-5"], "W"),
+    (["-W", "0.01", "--sigma", "0.01", "-R", "1e-5"], "modulus"),
+])
+def test_bad_input_exits_2(args, message):
+    result = CliRunner().invoke(app, ["curve", *args])
+    assert result.exit_code == 2 and message in result.output
