@@ -15,7 +15,7 @@ TABLE_CSV := data/contactst-table.csv
 TABLE_GRID := data/contactst-table.grid.npz
 TABLE_WORK := data/.contactst-table.work.h5
 
-.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check \
+.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check bench-pull-off \
 	query-grid figures docs
 
 install:
@@ -43,6 +43,10 @@ bench-profile:
 
 bench-sweep:
 	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json
+
+# The pull-off across the elastocapillary transition (about 2 minutes).
+bench-pull-off:
+	$(PYTHON) benchmarks/pull_off.py --out benchmarks/pull-off-result.json --plot docs/figures/pull-off.png
 
 bench-query:
 	$(PYTHON) benchmarks/query.py --out benchmarks/query-result.json

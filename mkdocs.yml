@@ -16,6 +16,7 @@ nav:
   - Python API: api.md
   - CLI reference: cli.md
   - Fitting W and σ: fitting.md
+  - Under load: under-load.md
   - The sweep file: file-format.md
   - The model: model.md
   - Verification: verification.md

@@ -264,7 +264,11 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
         a0 = float(style_contact_radius(style_depth(w, s), s)) if s > 0 else \
             float(np.cbrt(9 * np.pi / 8 * w))
         phi_max_deg = float(np.degrees(np.arcsin(min(0.99, 2.0 * a0))))
-    opts = SolverOptions(mesh=MeshOptions(q=float(mesh_ratio)), tension_samples=8)
+    else:
+        a0 = float(np.sin(np.radians(phi_max_deg))) / 2
+    # the seed well below the pull-off contacts (JKR: a0/3.3 under displacement control)
+    a_seed = min(SolverOptions().a_seed, 0.1 * a0)
+    opts = SolverOptions(mesh=MeshOptions(q=float(mesh_ratio)), a_seed=a_seed, tension_samples=8)
     march = run_march(s, min(phi_max_deg, MAX_PHI_DEG), opts)
     c = FixedContactCurves(march).equilibrium_curve(w)
     ended = int(np.sum(~np.isfinite(march.tension_P[:, -1])))

@@ -18,7 +18,8 @@ def load(name: str):
 
 
 def test_every_example_has_a_test():
-    tested = {"ex01_march", "ex02_query", "ex03_fit", "ex04_dask_sweep", "ex05_past_equator"}
+    tested = {"ex01_march", "ex02_query", "ex03_fit", "ex04_dask_sweep", "ex05_past_equator",
+              "ex06_force_curve"}
     assert {p.stem for p in EXAMPLES.glob("ex*.py")} == tested
 
 
@@ -47,3 +48,8 @@ def test_fit_intervals_contain_the_truth():
     ex = load("ex03_fit")
     (w_lo, w_hi), (s_lo, s_hi) = ex.main()
     assert w_lo < ex.TRUE_W < w_hi and s_lo < ex.TRUE_SIGMA < s_hi
+
+
+def test_force_curve_pull_off_is_jkrs():
+    # a stiff gel, s = 3e-6: small-strain JKR's 1.5 pi W R (1.489 on the coarse mesh)
+    assert abs(load("ex06_force_curve").main()) < 0.015
