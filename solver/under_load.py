@@ -61,6 +61,7 @@ class LoadCurve:
     phi: np.ndarray          # contact-line polar angle, rad
     delta: np.ndarray        # the sphere's approach over R (its lowest point's depth)
     P: np.ndarray            # load over mu R^2 (negative: pulled)
+    sizes: np.ndarray        # the march's contact-size index of each point
 
     def pull_off_load_control(self) -> tuple[float, float]:
         """The most tensile load on the curve and the contact radius there
@@ -149,6 +150,18 @@ class FixedContactCurves:
              + self.L[k] * J)
         return xi, G, p
 
+    def energy(self, k: int, delta: float) -> float:
+        """U_k(delta) = Gamma_k + L_k int_0^xi p dxi': the stored energy of size
+        k's state at approach delta (NaN outside its sampled range)."""
+        c = self.curves[k]
+        if c is None:
+            return np.nan
+        x = (delta - self.d0[k]) / self.L[k]
+        if not c.x[0] <= x <= c.x[-1]:
+            return np.nan
+        Q = c.antiderivative()
+        return float(self.march.Gamma[k] + self.L[k] * (Q(x) - Q(0.0)))
+
     def release_rate(self, k: int, delta: float) -> float:
         """G = dU/dA at fixed delta, at contact size k (NaN where not formed)."""
         curve = self.release_rate_curve(k)
@@ -185,7 +198,7 @@ class FixedContactCurves:
         keep = np.asarray(keep, int)
         m = self.march
         return LoadCurve(W_over_muR=w, a_over_R=m.a_over_R[keep], phi=m.phi[keep],
-                         delta=np.asarray(deltas), P=np.asarray(loads))
+                         delta=np.asarray(deltas), P=np.asarray(loads), sizes=keep)
 
 
 def _cumulative_from(x: np.ndarray, y: np.ndarray, i0: int) -> np.ndarray:

@@ -92,3 +92,45 @@ def test_converged_mesh_follows_jkr_under_load():
         assert abs(P_load / jkr_pull_off_load(w)[0] - 1) < 0.005
         delta_min, _, _ = curve.pull_off_displacement_control()
         assert abs(delta_min / jkr_pull_off_displacement(w)[2] - 1) < 0.005
+
+
+def test_tension_samples_leave_the_zero_load_march_as_it_is(coarse_jkr):
+    """The load path only adds states: the march it rides on, and so the
+    zero-load table (d, a, G), is the same to the bit."""
+    plain = run_march(0.0, 16.0, SolverOptions(mesh=MeshOptions(q=1.15), energy_check_every=1))
+    loaded = coarse_jkr.march
+    for name in ("a_over_R", "d_over_R", "G", "Gamma", "Gamma_work"):
+        np.testing.assert_array_equal(getattr(loaded, name), getattr(plain, name), err_msg=name)
+
+
+@pytest.mark.parametrize("w", W_VALUES)
+def test_work_along_the_equilibrium_curve_is_the_energy_change(coarse_jkr, w):
+    """Along an equilibrium curve d(U - W A) = P d(delta) + (G - W) dA = P d(delta):
+    the load's work matches the change in stored energy minus W times the
+    change in contact area (U read from the curves themselves, G from the
+    fits that placed the points)."""
+    from scipy.interpolate import CubicSpline
+
+    curve = coarse_jkr.equilibrium_curve(w)
+    U = np.array([coarse_jkr.energy(k, d) for k, d in zip(curve.sizes, curve.delta)])
+    A = coarse_jkr.A[curve.sizes]
+    # int P d(delta) along the curve, both smooth in ln a (the points are 15% apart in a)
+    t = np.log(curve.a_over_R)
+    P, delta = CubicSpline(t, curve.P), CubicSpline(t, curve.delta)
+    fine = np.linspace(t[0], t[-1], 4001)
+    integrand = P(fine) * delta(fine, 1)
+    cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1])
+                                                  * np.diff(fine))])
+    work = np.interp(t, fine, cumulative)
+    change = (U - w * A) - (U[0] - w * A[0])
+    scale = np.max(np.abs(change))
+    assert np.max(np.abs(work - change)) < 0.005 * scale
+
+
+@pytest.mark.slow
+def test_halving_the_mesh_moves_the_pull_off_by_less_than_one_percent():
+    """q - 1 halved, 0.12 -> 0.06, at s = 0 and W/(mu R) = 1e-3."""
+    w = 1e-3
+    P = [FixedContactCurves(jkr_march(q)).equilibrium_curve(w).pull_off_load_control()[0]
+         for q in (1.12, 1.06)]
+    assert abs(P[1] / P[0] - 1) < 0.01
