@@ -63,6 +63,19 @@ def query(
     extrapolate: Annotated[bool, typer.Option(
         "--extrapolate", help="Outside the table, answer with eqs (12)-(13) (exact in the JKR "
                               "and liquid limits) and say so, instead of failing.")] = False,
+    load: Annotated[Optional[float], typer.Option(
+        "--load", help="Under an applied load P, N (negative pulls): the state stable under "
+                       "load control (runs a march under load, seconds; not from the table).")]
+        = None,
+    displacement: Annotated[Optional[float], typer.Option(
+        "--displacement", help="At an imposed approach delta, m: the state stable under "
+                               "displacement control (runs a march under load).")] = None,
+    density: Annotated[Optional[float], typer.Option(
+        "--density", help="A heavy bead: its density, kg/m^3; its buoyant weight is the "
+                          "load.")] = None,
+    fluid_density: Annotated[float, typer.Option(
+        "--fluid-density", help="Density of the fluid around the bead, kg/m^3 (with "
+                                "--density).")] = 0.0,
 ) -> None:
     """Depth d and contact radius a of a rigid sphere adhering to a soft solid.
 
@@ -72,6 +85,10 @@ def query(
     batch mode, some rows failed; 2 bad input."""
     from contactst._query import Table
 
+    if load is not None or displacement is not None or density is not None:
+        _under_load(W, sigma, mu, E, R, load, displacement, density, fluid_density, as_json,
+                    batch)
+        return
     try:
         if batch is not None:
             if any(v is not None for v in (W, sigma, mu, E, R)) or as_json:
@@ -133,6 +150,47 @@ def query(
     if n_bad:
         typer.echo(f"{n_bad} of {len(rows)} rows failed (see the error column)", err=True)
         raise typer.Exit(1)
+
+
+def _under_load(W, sigma, mu, E, R, load, displacement, density, fluid_density, as_json,
+                batch) -> None:
+    """One query under load: the force curve of the bead, and its state at
+    the load (or approach) asked for."""
+    import contactst
+
+    try:
+        if batch is not None:
+            raise ValueError("--load, --displacement and --density take a single query, "
+                             "not --batch")
+        if sum(v is not None for v in (load, displacement, density)) != 1:
+            raise ValueError("give one of --load, --displacement and --density")
+        _check_single(W, sigma, mu, E, R)
+        if density is not None:
+            load = contactst.bead_weight(R, density, fluid_density)
+        c = contactst.curve(W=W, sigma=sigma, R=R, mu=mu, E=E)
+        state = c.at_displacement(displacement) if displacement is not None else c.at_load(load)
+    except ValueError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2 if "comes off" not in str(err) and "beyond" not in str(err) else 1)
+    row = state | {"d": state["delta"], "a_over_R": state["a"] / R, "d_over_R": state["delta"] / R,
+                   "s": c.s, "W_over_muR": c.W_over_muR, "pull_off_load": c.pull_off_load,
+                   "pull_off_delta": c.pull_off_delta, "source": "FE march under load"}
+    if as_json:
+        typer.echo(json.dumps(row))
+        return
+    typer.echo("\n".join([
+        f"inputs: W = {W:.4g} N/m, sigma = {sigma:.4g} N/m, mu = {c.mu:.4g} Pa, R = {R:.4g} m"
+        + (f", bead {density:g} kg/m^3 in fluid {fluid_density:g} kg/m^3: weight "
+           f"{load:.4g} N" if density is not None else ""),
+        f"dimensionless: s = sigma/(mu R) = {c.s:.4g}, W/(mu R) = {c.W_over_muR:.4g}",
+        f"under {state['control']} control (the stable state): load P = {state['P']:.4g} N, "
+        f"approach delta = {state['delta']:.4g} m",
+        f"depth           d = {state['delta']:.4g} m   (d/R = {state['delta'] / R:.4g})",
+        f"contact radius  a = {state['a']:.4g} m   (a/R = {state['a'] / R:.4g})",
+        f"pull-off: {c.pull_off_load:.4g} N under load control, delta = {c.pull_off_delta:.4g} m "
+        "under displacement control",
+        "source: an FE march under load (coarse mesh, q = 1.15; contactst curve)",
+    ]))
 
 
 def _check_single(W, sigma, mu, E, R) -> None:

@@ -35,6 +35,7 @@ _WHERE = {
     "sweep": "contactst._api",
     "curve": "contactst._api",
     "ForceCurve": "contactst._api",
+    "bead_weight": "contactst._api",
     "query": "contactst._query",
     "Table": "contactst._query",
     "QueryResult": "contactst._query",

@@ -8,6 +8,7 @@ fit; ``contactst/__init__.py`` re-exports both.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -217,6 +218,61 @@ class ForceCurve:
         """|P_c| / (pi W R): 1.5 for JKR, 1 in the liquid-like limit (dimensionless)."""
         return abs(self.pull_off_load) / (np.pi * self.W * self.R)
 
+    def at_load(self, P: float) -> dict:
+        """The equilibrium at load P (N; negative pulls) that is stable under
+        load control: the contact radius a and the approach delta (m; delta
+        is the depth of the sphere's lowest point), by interpolation along
+        the stable branch."""
+        stable = self.a >= self.pull_off_load_a
+        P_b, a_b, d_b = (np.append(self.pull_off_load, self.P[stable]),
+                         np.append(self.pull_off_load_a, self.a[stable]),
+                         np.append(np.interp(self.pull_off_load_a, self.a, self.delta),
+                                   self.delta[stable]))
+        if P < self.pull_off_load:
+            raise ValueError(f"P = {P:.4g} N pulls harder than the pull-off under load control "
+                             f"({self.pull_off_load:.4g} N): the sphere comes off")
+        if P > P_b[-1]:
+            raise ValueError(f"P = {P:.4g} N is beyond the contacts marched (up to "
+                             f"{P_b[-1]:.4g} N at a = {a_b[-1]:.4g} m)")
+        return {"P": float(P), "a": float(np.interp(P, P_b, a_b)),
+                "delta": float(np.interp(P, P_b, d_b)), "control": "load"}
+
+    def at_displacement(self, delta: float) -> dict:
+        """The equilibrium at approach delta (m) that is stable under
+        displacement control: a (m) and the load P (N)."""
+        stable = self.a >= self.pull_off_delta_a
+        d_b, a_b, P_b = (np.append(self.pull_off_delta, self.delta[stable]),
+                         np.append(self.pull_off_delta_a, self.a[stable]),
+                         np.append(self.pull_off_delta_load, self.P[stable]))
+        if delta < self.pull_off_delta:
+            raise ValueError(f"delta = {delta:.4g} m is below the pull-off under displacement "
+                             f"control ({self.pull_off_delta:.4g} m): the sphere comes off")
+        if delta > d_b[-1]:
+            raise ValueError(f"delta = {delta:.4g} m is beyond the contacts marched (up to "
+                             f"{d_b[-1]:.4g} m)")
+        return {"delta": float(delta), "a": float(np.interp(delta, d_b, a_b)),
+                "P": float(np.interp(delta, d_b, P_b)), "control": "displacement"}
+
+
+@lru_cache(maxsize=8)
+def _march_under_load(s: float, phi_max_deg: float, mesh_ratio: float, a_seed: float):
+    """The march behind a force curve; kept, so that the curve, its states at
+    a load and at an approach in one process take one march."""
+    opts = SolverOptions(mesh=MeshOptions(q=mesh_ratio), a_seed=a_seed, tension_samples=8)
+    return run_march(s, phi_max_deg, opts)
+
+
+G_STANDARD = 9.80665  # m/s^2
+
+
+def bead_weight(R: float, density: float, fluid_density: float = 0.0) -> float:
+    """The buoyant weight of a sphere, N, as a compressive load (positive):
+    (4/3) pi R^3 (rho - rho_fluid) g."""
+    if not (np.isfinite(density) and density > 0 and np.isfinite(fluid_density)
+            and fluid_density >= 0):
+        raise ValueError("densities must be finite, the bead's > 0 and the fluid's >= 0 (kg/m^3)")
+    return 4.0 / 3.0 * np.pi * R ** 3 * (density - fluid_density) * G_STANDARD
+
 
 def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
           phi_max_deg: float | None = None) -> ForceCurve:
@@ -268,8 +324,7 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
         a0 = float(np.sin(np.radians(phi_max_deg))) / 2
     # the seed well below the pull-off contacts (JKR: a0/3.3 under displacement control)
     a_seed = min(SolverOptions().a_seed, 0.1 * a0)
-    opts = SolverOptions(mesh=MeshOptions(q=float(mesh_ratio)), a_seed=a_seed, tension_samples=8)
-    march = run_march(s, min(phi_max_deg, MAX_PHI_DEG), opts)
+    march = _march_under_load(s, min(phi_max_deg, MAX_PHI_DEG), float(mesh_ratio), a_seed)
     c = FixedContactCurves(march).equilibrium_curve(w)
     ended = int(np.sum(~np.isfinite(march.tension_P[:, -1])))
     why = (f" {ended} of the march's {march.phi.size} contact sizes could not be pulled the "
@@ -296,4 +351,5 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
         W=v["W"], sigma=v["sigma"], mu=v["mu"], R=R_)
 
 
-__all__ = ["solve", "sweep", "sweep_spec", "curve", "ForceCurve", "MeshOptions", "SolverOptions"]
+__all__ = ["solve", "sweep", "sweep_spec", "curve", "ForceCurve", "bead_weight", "MeshOptions",
+           "SolverOptions"]

@@ -56,3 +56,34 @@ def test_csv_has_a_row_per_state(stiff_json):
 def test_bad_input_exits_2(args, message):
     result = CliRunner().invoke(app, ["curve", *args])
     assert result.exit_code == 2 and message in result.output
+
+
+def jkr_contact_under_load(P_dimless, w):
+    """JKR's stable contact radius at load P (over mu R^2): the root of P(a) = P
+    on the branch past the load-control pull-off."""
+    from scipy.optimize import brentq
+
+    from contactst.theory import jkr_load, jkr_pull_off_load
+
+    _, a_c = jkr_pull_off_load(w)
+    return brentq(lambda a: jkr_load(a, w) - P_dimless, a_c, 1.0)
+
+
+@pytest.mark.parametrize("extra, P_N", [(["--load", "0"], 0.0),
+                                        (["--density", "2500", "--fluid-density", "1000"],
+                                         4 / 3 * np.pi * 1e-9 * 1500 * 9.80665)])
+def test_query_under_load_meets_jkr_on_a_stiff_gel(extra, P_N):
+    result = CliRunner().invoke(app, ["query", *STIFF, *extra, "--json"])
+    assert result.exit_code == 0, result.output
+    row = json.loads(result.output)
+    assert row["P"] == pytest.approx(P_N, rel=1e-9, abs=1e-15)
+    mu, R, W = 1e6 / 3, 1e-3, 0.02
+    a_jkr = jkr_contact_under_load(P_N / (mu * R ** 2), W / (mu * R))
+    assert row["a_over_R"] == pytest.approx(a_jkr, rel=0.02)   # coarse mesh: -1.2% at P = 0
+
+
+def test_query_under_load_refuses_what_it_cannot_answer():
+    off = CliRunner().invoke(app, ["query", *STIFF, "--load", "-1e-3"])
+    assert off.exit_code == 1 and "comes off" in off.output
+    both = CliRunner().invoke(app, ["query", *STIFF, "--load", "0", "--displacement", "0"])
+    assert both.exit_code == 2 and "one of" in both.output
