@@ -27,7 +27,7 @@ class LengthUnit(str, Enum):
 def fit(
     data: Annotated[Path, typer.Argument(
         help="CSV of beads: header R, d and/or a; optional d_err, a_err, gel, E or mu "
-             "(docs: contactst._fit.data).")],
+             "(the documentation's Fitting page).")],
     E: Annotated[Optional[float], typer.Option(
         "--youngs-modulus", "-E",
         help="Young's modulus E of the gel, Pa (incompressible: mu = E/3). "
