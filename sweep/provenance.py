@@ -37,11 +37,27 @@ def software() -> dict:
     import skfem
 
     import contactst
+    from contactst.solver.linalg import LinearSolver
 
+    # The factorisation's library and the processor decide the last bits of a
+    # result (the same code and inputs agree to ~1e-11 across machines).
     return {"contactst_version": contactst.__version__, "git_commit": git_commit(),
             "python": platform.python_version(), "numpy": numpy.__version__,
             "scipy": scipy.__version__, "scikit_fem": skfem.__version__,
-            "h5py": h5py.__version__, "hdf5": h5py.version.hdf5_version}
+            "h5py": h5py.__version__, "hdf5": h5py.version.hdf5_version,
+            "linear_solver": LinearSolver("auto").backend,
+            "mkl": _version("mkl"), "pypardiso": _version("pypardiso"),
+            "machine": platform.machine()}
+
+
+def _version(distribution: str) -> str:
+    """An installed distribution's version, or 'not installed'."""
+    from importlib import metadata
+
+    try:
+        return metadata.version(distribution)
+    except metadata.PackageNotFoundError:
+        return "not installed"
 
 
 def host() -> str:

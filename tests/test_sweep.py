@@ -72,7 +72,7 @@ def test_layout_read_with_plain_h5py(reference):
     with h5py.File(reference, "r") as f:
         assert f.attrs["format"] == "contactst-sweep"
         for key in ("contactst_version", "git_commit", "created", "updated", "units",
-                    "definitions", "sweep_spec", "numpy", "scikit_fem"):
+                    "definitions", "sweep_spec", "numpy", "scikit_fem", "linear_solver", "mkl"):
             assert key in f.attrs, key
         spec = json.loads(f.attrs["sweep_spec"])
         assert spec["s_values"] == list(TINY_S) and spec["solver"]["mesh"]["q"] == 1.15
