@@ -35,6 +35,9 @@ def curve(
         "--mesh-ratio", help="Ring ratio q of the mesh: 1.15 (the default) takes seconds and "
                              "puts the pull-off at s = 0 within 1% of JKR's; 1.06 is the "
                              "converged mesh (minutes).")] = 1.15,
+    table: Annotated[Optional[Path], typer.Option(
+        "--table", help="A sweep file made with --tension-samples whose s grid holds this "
+                        "s: its march is used instead of a new one.")] = None,
     fmt: Annotated[CurveFormat, typer.Option("--format", help="Output format.")]
         = CurveFormat.text,
     plot: Annotated[Optional[Path], typer.Option(
@@ -52,7 +55,7 @@ def curve(
     import contactst
 
     try:
-        c = contactst.curve(W=W, sigma=sigma, R=R, mu=mu, E=E, mesh_ratio=q)
+        c = contactst.curve(W=W, sigma=sigma, R=R, mu=mu, E=E, mesh_ratio=q, table=table)
     except ValueError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)

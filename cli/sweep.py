@@ -40,6 +40,10 @@ def sweep(
     q: Annotated[Optional[float], typer.Option(
         "--mesh-ratio", help="Ring ratio q of the graded mesh (about ln(a_max/a_seed)/ln q "
                              "contact sizes).")] = None,
+    tension_samples: Annotated[Optional[int], typer.Option(
+        "--tension-samples", min=0,
+        help="Also pull each contact size's fixed-contact curve into tension at this many "
+             "states (growth loading; 8 for force curves: contactst curve --table).")] = None,
     jobs: Annotated[int, typer.Option("--jobs", "-j",
                                       help="Worker processes (-1: all cores).")] = -1,
     backend: Annotated[Backend, typer.Option(
@@ -67,7 +71,7 @@ def sweep(
         spec = sweep_spec(preset.value, s=parse_s_values(s_values) if s_values else None,
                           holdout_s=parse_s_values(holdout) if holdout else None, a_max=a_max,
                           phi_max_deg=phi_max, growth=None if growth is None else growth.value,
-                          mesh_ratio=q)
+                          mesh_ratio=q, tension_samples=tension_samples)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
         if backend is Backend.dask and not scheduler:

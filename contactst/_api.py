@@ -18,7 +18,7 @@ from contactst._sweep import grid as sweep_grid
 from contactst._sweep.grid import SweepSpec
 from contactst._sweep.runner import SweepSummary, run_sweep
 from contactst.solver import MeshOptions, SolverOptions, run_march
-from contactst.solver.options import MAX_PHI_DEG
+from contactst.solver.options import MAX_PHI_DEG, check
 from contactst.solver.records import MarchResult
 from contactst.solver.states import StateWriter
 
@@ -95,7 +95,7 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
 def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
                holdout_s: Iterable[float] | None = None, a_max: float | None = None,
                phi_max_deg: float | None = None, growth: str | None = None,
-               mesh_ratio: float | None = None) -> SweepSpec:
+               mesh_ratio: float | None = None, tension_samples: int | None = None) -> SweepSpec:
     """The grid and settings of a sweep: a preset with the given choices put in
     (the arguments of `sweep`).  An explicit `s` is the caller's own grid:
     the preset's held-out marches do not carry over.
@@ -108,16 +108,26 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
     ((0.1, 1.0), 0.5, 1.15)
     """
     spec = sweep_grid.preset(preset)
-    return sweep_grid.with_overrides(
+    spec = sweep_grid.with_overrides(
         spec, s_values=None if s is None else tuple(float(v) for v in s), a_max=a_max,
         q=mesh_ratio, holdout_s=None if holdout_s is None else tuple(float(v) for v in holdout_s),
         phi_max=phi_max_deg, growth=growth)
+    if tension_samples is not None:
+        # the fixed-contact curves for equilibria under load (solver/under_load.py)
+        spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
+        if spec.solver.growth == "rolling" and spec.solver.tension_samples:
+            raise ValueError("tension samples need growth 'loading' (or 'auto', whose loading "
+                             "marches take them): a contact grown at zero load has no "
+                             "fixed-contact curve")
+        check(replace(spec.solver, growth="loading"))
+    return spec
 
 
 def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | None = None,
           holdout_s: Iterable[float] | None = None, a_max: float | None = None,
           phi_max_deg: float | None = None, growth: str | None = None,
-          mesh_ratio: float | None = None, spec: SweepSpec | None = None, jobs: int = -1,
+          mesh_ratio: float | None = None, tension_samples: int | None = None,
+          spec: SweepSpec | None = None, jobs: int = -1,
           backend: str = "loky", scheduler: str | None = None, overwrite: bool = False,
           on_start: Callable[[int, int], None] | None = None,
           on_record: Callable[[dict], None] | None = None) -> SweepSummary:
@@ -141,6 +151,9 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
     growth : {'loading', 'rolling', 'auto'}, optional
     mesh_ratio : float, optional
         Ring ratio q for every march.
+    tension_samples : int, optional
+        States on each contact size's fixed-contact curve pulled into tension
+        (growth 'loading'; 8 is what `curve` uses): a table of force curves.
     spec : SweepSpec, optional
         The whole grid at once (sweep_spec), instead of the arguments above.
     jobs : int
@@ -172,7 +185,8 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
     """
     if spec is None:
         spec = sweep_spec(preset, s=s, holdout_s=holdout_s, a_max=a_max,
-                          phi_max_deg=phi_max_deg, growth=growth, mesh_ratio=mesh_ratio)
+                          phi_max_deg=phi_max_deg, growth=growth, mesh_ratio=mesh_ratio,
+                          tension_samples=tension_samples)
     if backend not in ("loky", "dask"):
         raise ValueError(f"backend must be 'loky' or 'dask', got {backend!r}")
     if backend == "dask" and not scheduler:
@@ -262,6 +276,26 @@ def _march_under_load(s: float, phi_max_deg: float, mesh_ratio: float, a_seed: f
     return run_march(s, phi_max_deg, opts)
 
 
+def _stored_march_under_load(path: Path, s: float):
+    """The march at s of a sweep file, with its fixed-contact curves."""
+    from contactst._sweep.store import StoreError, read_march, read_status
+
+    try:
+        status = read_status(path)
+    except (OSError, StoreError) as err:
+        raise ValueError(f"cannot read the sweep file {path}: {err}") from None
+    marches = [r for r in status if r["role"] == "marches" and r["n_sizes"]]
+    match = [r for r in marches if np.isclose(r["s"], s, rtol=1e-9, atol=1e-15)]
+    if not match:
+        raise ValueError(f"{path} has no march at s = {s:.6g} (its s: "
+                         + ", ".join(f"{r['s']:g}" for r in marches) + ")")
+    march = read_march(path, match[0]["label"])
+    if march.tension_delta.shape[1] == 0:
+        raise ValueError(f"the march at s = {s:g} in {path} has no tension samples: "
+                         "make the sweep with --tension-samples")
+    return march
+
+
 G_STANDARD = 9.80665  # m/s^2
 
 
@@ -275,7 +309,7 @@ def bead_weight(R: float, density: float, fluid_density: float = 0.0) -> float:
 
 
 def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
-          phi_max_deg: float | None = None) -> ForceCurve:
+          phi_max_deg: float | None = None, table: str | Path | None = None) -> ForceCurve:
     """The force curve of a sphere on a gel with surface tension: the load P
     against the approach delta and the contact radius a, with the pull-off
     under load and under displacement control.
@@ -299,6 +333,10 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
     phi_max_deg : float, optional
         The largest contact angle marched (default: twice the zero-load
         contact radius of eqs 12-13, below the equator).
+    table : path, optional
+        A sweep file made with tension samples (``contactst sweep
+        --tension-samples 8``): its march at this s is used instead of a new
+        one (a fraction of a second).  Its s grid must hold this s.
 
     Examples
     --------
@@ -316,15 +354,18 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
     v = {k: float(np.asarray(x)) for k, x in checked_inputs(W, sigma, R, mu, E).items()}
     s = v["sigma"] / (v["mu"] * v["R"])
     w = v["W"] / (v["mu"] * v["R"])
-    if phi_max_deg is None:
-        a0 = float(style_contact_radius(style_depth(w, s), s)) if s > 0 else \
-            float(np.cbrt(9 * np.pi / 8 * w))
-        phi_max_deg = float(np.degrees(np.arcsin(min(0.99, 2.0 * a0))))
+    if table is not None:
+        march = _stored_march_under_load(Path(table), s)
     else:
-        a0 = float(np.sin(np.radians(phi_max_deg))) / 2
-    # the seed well below the pull-off contacts (JKR: a0/3.3 under displacement control)
-    a_seed = min(SolverOptions().a_seed, 0.1 * a0)
-    march = _march_under_load(s, min(phi_max_deg, MAX_PHI_DEG), float(mesh_ratio), a_seed)
+        if phi_max_deg is None:
+            a0 = float(style_contact_radius(style_depth(w, s), s)) if s > 0 else \
+                float(np.cbrt(9 * np.pi / 8 * w))
+            phi_max_deg = float(np.degrees(np.arcsin(min(0.99, 2.0 * a0))))
+        else:
+            a0 = float(np.sin(np.radians(phi_max_deg))) / 2
+        # the seed well below the pull-off contacts (JKR: a0/3.3 under displacement control)
+        a_seed = min(SolverOptions().a_seed, 0.1 * a0)
+        march = _march_under_load(s, min(phi_max_deg, MAX_PHI_DEG), float(mesh_ratio), a_seed)
     c = FixedContactCurves(march).equilibrium_curve(w)
     ended = int(np.sum(~np.isfinite(march.tension_P[:, -1])))
     why = (f" {ended} of the march's {march.phi.size} contact sizes could not be pulled the "

@@ -57,8 +57,10 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     check(options)
     if options.growth == "auto":
         rolling = s >= AUTO_ROLLING_FROM_S
+        # a march grown at zero load has no fixed-contact curves to pull
         chosen = replace(options, growth="rolling" if rolling else "loading",
-                         record_every=1 if rolling else options.record_every)
+                         record_every=1 if rolling else options.record_every,
+                         tension_samples=0 if rolling else options.tension_samples)
         result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
                            chosen, progress, on_size)
         result.options = result.options | {"growth": "auto"}

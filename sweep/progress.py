@@ -33,6 +33,9 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
         + ("" if spec.solver.growth != "auto" else
            f"\n  growth auto: the paper's loading below s = {AUTO_ROLLING_FROM_S:g} "
            "(stops at the equator), rolling at zero load from there up"),
+        *([f"  under load: every contact size's fixed-contact curve pulled into tension at "
+           f"{spec.solver.tension_samples} states (growth loading)"]
+          if spec.solver.tension_samples else []),
         f"  run on: {workers}",
     ])
 

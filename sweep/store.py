@@ -172,6 +172,27 @@ def read_status(path: Path) -> list[dict]:
     return out
 
 
+def read_march(path: Path, label: str):
+    """A stored march as the MarchResult it was written from (solver/records.py):
+    every dataset under its own name; the fixed-contact curves' tension part
+    empty where the file has none (files written before it existed)."""
+    from contactst.solver.records import MarchResult
+
+    with h5py.File(path, "r") as f:
+        if label not in f or "phi" not in f[label]:
+            raise StoreError(f"{path} has no finished march {label!r}")
+        g = f[label]
+        n = g["phi"].shape[0]
+        data = {name: g[name][()] for name in STORED if name in g
+                and name not in ("W_over_muR", "W_over_sigma")}
+        for name in ("tension_delta", "tension_P"):
+            data.setdefault(name, np.zeros((n, 0)))
+        options = json.loads(str(g.attrs["solver_options"]))
+        return MarchResult(s=float(g.attrs["s"]), n_dofs=int(g.attrs["n_dofs"]), options=options,
+                           wall_time=float(g.attrs["wall_time"]),
+                           failure=str(g.attrs["failure"]) or None, **data)
+
+
 # --- internals ---------------------------------------------------------------
 
 def _initialise(f: h5py.File, spec: SweepSpec) -> None:

@@ -87,3 +87,43 @@ def test_query_under_load_refuses_what_it_cannot_answer():
     assert off.exit_code == 1 and "comes off" in off.output
     both = CliRunner().invoke(app, ["query", *STIFF, "--load", "0", "--displacement", "0"])
     assert both.exit_code == 2 and "one of" in both.output
+
+
+@pytest.fixture(scope="module")
+def load_table(tmp_path_factory):
+    path = tmp_path_factory.mktemp("load") / "load.h5"
+    result = CliRunner().invoke(app, ["sweep", "--s", "0", "--a-max", "0.3", "--mesh-ratio", "1.15",
+                                      "--growth", "loading", "--tension-samples", "8",
+                                      "-o", str(path), "--quiet", "--jobs", "1"])
+    assert result.exit_code == 0, result.output
+    return path
+
+
+def test_a_stored_march_reads_back_as_it_was_computed(load_table):
+    from contactst._sweep.store import read_march
+    from contactst.solver import MeshOptions, SolverOptions, run_march
+
+    import math
+
+    stored = read_march(load_table, "marches/000_s=0")
+    # the sweep's march: the published preset's mesh at q = 1.15, to a/R = 0.3
+    live = run_march(0.0, math.degrees(math.asin(0.3)),
+                     SolverOptions(mesh=MeshOptions(q=1.15, r_fine=3.5), tension_samples=8))
+    assert stored.phi.size == live.phi.size
+    for name in ("a_over_R", "G", "Gamma", "unload_delta", "unload_P", "tension_delta", "tension_P"):
+        np.testing.assert_array_equal(getattr(stored, name), getattr(live, name), err_msg=name)
+
+
+def test_curve_from_a_table_of_force_curves(load_table):
+    result = CliRunner().invoke(app, ["curve", "-W", "0.02", "--sigma", "0", "-E", "1e6",
+                                      "-R", "1e-3", "--table", str(load_table), "--format", "json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output)["pull_off_over_piWR"] == pytest.approx(1.5, rel=0.015)
+
+
+def test_curve_refuses_tables_it_cannot_use(load_table):
+    other_s = CliRunner().invoke(app, ["curve", *STIFF, "--table", str(load_table)])
+    assert other_s.exit_code == 2 and "no march at s" in other_s.output
+    shipped = CliRunner().invoke(app, ["curve", "-W", "0.02", "--sigma", "0", "-E", "1e6",
+                                       "-R", "1e-3", "--table", "data/contactst-table.h5"])
+    assert shipped.exit_code == 2 and "no tension samples" in shipped.output
