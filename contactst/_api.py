@@ -235,37 +235,34 @@ class ForceCurve:
     def at_load(self, P: float) -> dict:
         """The equilibrium at load P (N; negative pulls) that is stable under
         load control: the contact radius a and the approach delta (m; delta
-        is the depth of the sphere's lowest point), by interpolation along
-        the stable branch."""
-        stable = self.a >= self.pull_off_load_a
-        P_b, a_b, d_b = (np.append(self.pull_off_load, self.P[stable]),
-                         np.append(self.pull_off_load_a, self.a[stable]),
-                         np.append(np.interp(self.pull_off_load_a, self.a, self.delta),
-                                   self.delta[stable]))
-        if P < self.pull_off_load:
-            raise ValueError(f"P = {P:.4g} N pulls harder than the pull-off under load control "
-                             f"({self.pull_off_load:.4g} N): the sphere comes off")
-        if P > P_b[-1]:
-            raise ValueError(f"P = {P:.4g} N is beyond the contacts marched (up to "
-                             f"{P_b[-1]:.4g} N at a = {a_b[-1]:.4g} m)")
-        return {"P": float(P), "a": float(np.interp(P, P_b, a_b)),
-                "delta": float(np.interp(P, P_b, d_b)), "control": "load"}
+        is the depth of the sphere's lowest point), along the stable branch."""
+        edge_delta = float(np.interp(self.pull_off_load_a, self.a, self.delta))
+        a, delta = _stable_state(P, self.P, self.delta, self.a, self.pull_off_load_a,
+                                 self.pull_off_load, edge_delta, "P", "N", "load")
+        return {"P": float(P), "a": a, "delta": delta, "control": "load"}
 
     def at_displacement(self, delta: float) -> dict:
         """The equilibrium at approach delta (m) that is stable under
         displacement control: a (m) and the load P (N)."""
-        stable = self.a >= self.pull_off_delta_a
-        d_b, a_b, P_b = (np.append(self.pull_off_delta, self.delta[stable]),
-                         np.append(self.pull_off_delta_a, self.a[stable]),
-                         np.append(self.pull_off_delta_load, self.P[stable]))
-        if delta < self.pull_off_delta:
-            raise ValueError(f"delta = {delta:.4g} m is below the pull-off under displacement "
-                             f"control ({self.pull_off_delta:.4g} m): the sphere comes off")
-        if delta > d_b[-1]:
-            raise ValueError(f"delta = {delta:.4g} m is beyond the contacts marched (up to "
-                             f"{d_b[-1]:.4g} m)")
-        return {"delta": float(delta), "a": float(np.interp(delta, d_b, a_b)),
-                "P": float(np.interp(delta, d_b, P_b)), "control": "displacement"}
+        a, P = _stable_state(delta, self.delta, self.P, self.a, self.pull_off_delta_a,
+                             self.pull_off_delta, self.pull_off_delta_load, "delta", "m",
+                             "displacement")
+        return {"delta": float(delta), "a": a, "P": P, "control": "displacement"}
+
+
+def _stable_state(value, x, y, a, a_edge, x_edge, y_edge, name, unit, control):
+    """a and y at x = value on the branch stable under the control of x (the
+    contacts from the pull-off at a_edge up, where x rises with a)."""
+    keep = a >= a_edge
+    xb, ab, yb = (np.append(x_edge, x[keep]), np.append(a_edge, a[keep]),
+                  np.append(y_edge, y[keep]))
+    if value < x_edge:
+        raise ValueError(f"{name} = {value:.4g} {unit} is past the pull-off under {control} "
+                         f"control ({x_edge:.4g} {unit}): the sphere comes off")
+    if value > xb[-1]:
+        raise ValueError(f"{name} = {value:.4g} {unit} is beyond the contacts marched (up to "
+                         f"{xb[-1]:.4g} {unit} at a = {ab[-1]:.4g} m)")
+    return float(np.interp(value, xb, ab)), float(np.interp(value, xb, yb))
 
 
 @lru_cache(maxsize=8)
