@@ -33,9 +33,9 @@ __version__ = "0.1.0"
 _WHERE = {
     "solve": "contactst._api",
     "sweep": "contactst._api",
-    "curve": "contactst._api",
-    "ForceCurve": "contactst._api",
-    "bead_weight": "contactst._api",
+    "curve": "contactst._load",
+    "ForceCurve": "contactst._load",
+    "bead_weight": "contactst._load",
     "query": "contactst._query",
     "Table": "contactst._query",
     "QueryResult": "contactst._query",

@@ -8,12 +8,13 @@ import pytest
 
 import contactst
 import contactst._api
+import contactst._load
 import contactst._fit.api
 import contactst._query.api
 import contactst.solver.march
 
 
-@pytest.mark.parametrize("module", [contactst, contactst._api, contactst._query.api,
+@pytest.mark.parametrize("module", [contactst, contactst._api, contactst._load, contactst._query.api,
                                     contactst._fit.api, contactst.solver.march],
                          ids=lambda m: m.__name__)
 def test_docstring_examples(module):
