@@ -67,32 +67,14 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
     while k < nodes.size:
         node = nodes[k]
         try:
-            if prev is None:
-                start = seed_state(hs, bonds, node, solve_kw)
-                loaded = _touch(hs, bonds, node, start, None, None, solve_kw)
-            else:
-                start = prev.state
-                target = _predicted_touch_depth(hs, start, prev.rate, node)
-                guess = (start.x + (target - start.delta) * prev.rate, target) \
-                    if np.isfinite(target) else None
-                loaded = _touch(hs, bonds, node, start, guess, prev.lu, solve_kw)
+            start, loaded = _next_touch(hs, bonds, node, prev, solve_kw)
             pos = hs.positions(loaded.x, np.array([node]))[0]
             offset = pos - sphere_centre(loaded.delta)
             phi = polar_angle(offset)
             if phi > phi_max:
                 break
-            if prev is None:
-                w_load = hs.energy(loaded.x)
-            else:
-                # Loading at fixed contact between two touches: Hermite's rule
-                # with the end slopes dP/d(delta) of that contact set.
-                # A slope from a factorisation handed in from the previous state
-                # would be stale; without a fresh one, the trapezoidal rule.
-                if loaded.factorizations:
-                    w_load += _hermite(start.delta, loaded.delta, start.load, loaded.load,
-                                       prev.stiffness, loaded.lu.stiffness)
-                else:
-                    w_load += 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
+            w_load = hs.energy(loaded.x) if prev is None else \
+                w_load + _loading_work(start, loaded, prev)
             bonds.bond(node, offset)
             rate, k_load, lu = fixed_contact_tangent(hs, bonds, loaded, linear)
             # Bonding a node where it touches leaves the loaded state in
@@ -134,8 +116,8 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             phi=phi, a_over_R=offset[0], d_raw=unloaded.delta, Gamma=hs.energy(unloaded.x),
             Gamma_work=w_load + w_unload, load_delta=loaded.delta, load_P=loaded.load,
             unload_delta=deltas, unload_P=np.asarray(loads, dtype=float),
-            tension_delta=t_delta, tension_P=t_P, profile_r=pr[:, 0], profile_z=pr[:, 1], newton_iterations=its,
-            factorizations=n_fact))
+            tension_delta=t_delta, tension_P=t_P, profile_r=pr[:, 0], profile_z=pr[:, 1],
+            newton_iterations=its, factorizations=n_fact))
         prev = here
         if on_size is not None:
             on_size(hs, unloaded, sizes[-1])
@@ -146,6 +128,32 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
     return assemble(sizes, s=s, n_dofs=hs.n_dofs,
                     options=march_options(hs, options.as_dict()), failure=failure,
                     wall_time=time.perf_counter() - t_start)
+
+
+def _next_touch(hs: HalfSpace, bonds: BondedSet, node: int, prev: PathPoint | None,
+                solve_kw: dict) -> tuple[State, State]:
+    """Where the loading path starts (the last loaded state, or the seed's
+    equilibrium) and the loaded state at which `node` touches the sphere,
+    predicted along the fixed-contact path's tangent."""
+    if prev is None:
+        start = seed_state(hs, bonds, node, solve_kw)
+        return start, _touch(hs, bonds, node, start, None, None, solve_kw)
+    start = prev.state
+    target = _predicted_touch_depth(hs, start, prev.rate, node)
+    guess = (start.x + (target - start.delta) * prev.rate, target) \
+        if np.isfinite(target) else None
+    return start, _touch(hs, bonds, node, start, guess, prev.lu, solve_kw)
+
+
+def _loading_work(start: State, loaded: State, prev: PathPoint) -> float:
+    """int P d(delta) at fixed contact between two touches: Hermite's rule with
+    the end slopes dP/d(delta) of that contact set.  A slope from a
+    factorisation handed in from the previous state would be stale; without
+    a fresh one, the trapezoidal rule."""
+    if loaded.factorizations:
+        return _hermite(start.delta, loaded.delta, start.load, loaded.load,
+                        prev.stiffness, loaded.lu.stiffness)
+    return 0.5 * (start.load + loaded.load) * (loaded.delta - start.delta)
 
 
 def _unloading_curve(hs: HalfSpace, bonds: BondedSet, loaded: PathPoint, ns: int, check: bool,
