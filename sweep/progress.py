@@ -21,7 +21,7 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
     return "\n".join([
         f"contactst sweep -> {output}  (preset {preset}; every quantity dimensionless)",
         f"  s = sigma/(mu R): {s_list}  ({len(spec.s_values)} marches)",
-        *([f"  held out (to test the query; mesh shifted by half a ring): s = "
+        *(["  held out (to test the query; mesh shifted by half a ring): s = "
            + ", ".join(f"{s:g}" for s in spec.holdout_s)] if spec.holdout_s else []),
         f"  contact sizes: every surface vertex from a/R = {spec.solver.a_seed:g} to "
         + (f"{spec.a_max:g} (contact line up to {spec.phi_max_deg:.1f} deg)"
