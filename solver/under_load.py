@@ -45,6 +45,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
@@ -96,6 +97,10 @@ class FixedContactCurves:
         self.L_rate = L_fit / self.A * L_slope                # dL/dA
         self.xi_points = xi_points
         self.curves = [self._curve(k) for k in range(march.phi.size)]
+        # int_0^xi p dxi' of each curve, and G(xi) per size (it does not depend
+        # on W: every equilibrium curve and every release_rate reads the same)
+        self.work = [None if c is None else _from_zero(c.antiderivative()) for c in self.curves]
+        self._release_rates: dict = {}
 
     def _curve(self, k: int):
         """The load of size k as a spline in xi, with the xi range sampled."""
@@ -119,8 +124,13 @@ class FixedContactCurves:
         return range(lo, hi)
 
     def release_rate_curve(self, k: int):
-        """xi grid, G on it and the load p on it, at contact size k (None
-        where the neighbours needed for the fits are missing)."""
+        """xi grid and G on it at contact size k (None where the neighbours
+        needed for the fits are missing); computed once per size."""
+        if k not in self._release_rates:
+            self._release_rates[k] = self._release_rate_curve(k)
+        return self._release_rates[k]
+
+    def _release_rate_curve(self, k: int):
         window = self._window(k)
         if window is None:
             return None
@@ -142,13 +152,13 @@ class FixedContactCurves:
         t = np.log(A / self.A[k])
         coef = np.polynomial.polynomial.polyfit(t, np.log(secant), 2)   # (3, n_xi)
         dp_dA = xi * np.exp(coef[0]) * coef[1] / self.A[k]
-        J = _cumulative_from(xi, dp_dA, zero)                    # int_0^xi dp/dA
-        c = self.curves[k]
-        p = c(xi)
-        Q = c.antiderivative()(xi) - c.antiderivative()(0.0)    # int_0^xi p
+        whole = cumulative_trapezoid(dp_dA, xi, initial=0.0)
+        J = whole - whole[zero]                                  # int_0^xi dp/dA
+        p = self.curves[k](xi)
+        Q = self.work[k](xi)                                     # int_0^xi p
         G = (self.march.G[k] - self.d0_rate[k] * p - self.L_rate[k] * (xi * p - Q)
              + self.L[k] * J)
-        return xi, G, p
+        return xi, G
 
     def energy(self, k: int, delta: float) -> float:
         """U_k(delta) = Gamma_k + L_k int_0^xi p dxi': the stored energy of size
@@ -159,15 +169,14 @@ class FixedContactCurves:
         x = (delta - self.d0[k]) / self.L[k]
         if not c.x[0] <= x <= c.x[-1]:
             return np.nan
-        Q = c.antiderivative()
-        return float(self.march.Gamma[k] + self.L[k] * (Q(x) - Q(0.0)))
+        return float(self.march.Gamma[k] + self.L[k] * self.work[k](x))
 
     def release_rate(self, k: int, delta: float) -> float:
         """G = dU/dA at fixed delta, at contact size k (NaN where not formed)."""
         curve = self.release_rate_curve(k)
         if curve is None:
             return np.nan
-        xi, G, _ = curve
+        xi, G = curve
         x = (delta - self.d0[k]) / self.L[k]
         return float(np.interp(x, xi, G, left=np.nan, right=np.nan))
 
@@ -182,7 +191,7 @@ class FixedContactCurves:
             curve = self.release_rate_curve(k)
             if curve is None:
                 continue
-            xi, G, p = curve
+            xi, G = curve
             # G falls as the sphere is pushed in at fixed contact: the root
             # nearest the unloaded state is the equilibrium of this size
             f = G - w
@@ -201,12 +210,10 @@ class FixedContactCurves:
                          delta=np.asarray(deltas), P=np.asarray(loads), sizes=keep)
 
 
-def _cumulative_from(x: np.ndarray, y: np.ndarray, i0: int) -> np.ndarray:
-    """int_{x[i0]}^{x} y dx at every grid point (trapezoidal rule), signed."""
-    from scipy.integrate import cumulative_trapezoid
-
-    whole = cumulative_trapezoid(y, x, initial=0.0)
-    return whole - whole[i0]
+def _from_zero(antiderivative):
+    """x -> int_0^x of the spline whose antiderivative this is."""
+    at_zero = float(antiderivative(0.0))
+    return lambda x: antiderivative(x) - at_zero
 
 
 def _extremum(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
