@@ -157,6 +157,7 @@ def _under_load(W, sigma, mu, E, R, load, displacement, density, fluid_density, 
     """One query under load: the force curve of the bead, and its state at
     the load (or approach) asked for."""
     import contactst
+    from contactst._load import OffTheCurve
 
     try:
         if batch is not None:
@@ -170,8 +171,10 @@ def _under_load(W, sigma, mu, E, R, load, displacement, density, fluid_density, 
         c = contactst.curve(W=W, sigma=sigma, R=R, mu=mu, E=E)
         state = c.at_displacement(displacement) if displacement is not None else c.at_load(load)
     except ValueError as err:
+        # a state the curve does not have is an answer (exit 1, as outside the
+        # table); anything else is bad input (exit 2)
         typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(2 if "comes off" not in str(err) and "beyond" not in str(err) else 1)
+        raise typer.Exit(1 if isinstance(err, OffTheCurve) else 2)
     row = state | {"d": state["delta"], "a_over_R": state["a"] / R, "d_over_R": state["delta"] / R,
                    "s": c.s, "W_over_muR": c.W_over_muR, "pull_off_load": c.pull_off_load,
                    "pull_off_delta": c.pull_off_delta, "source": "FE march under load"}

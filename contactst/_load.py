@@ -14,6 +14,11 @@ from contactst.solver import MeshOptions, SolverOptions, run_march
 from contactst.solver.options import MAX_PHI_DEG
 
 
+class OffTheCurve(ValueError):
+    """A load or an approach the force curve has no stable state for: past
+    the pull-off (the sphere comes off) or beyond the contacts marched."""
+
+
 @dataclass(frozen=True)
 class ForceCurve:
     """The equilibrium force curve of a bead, SI units (m, N), one point per
@@ -72,10 +77,10 @@ def _stable_state(value, x, y, a, a_edge, x_edge, y_edge, name, unit, control):
     xb, ab, yb = (np.append(x_edge, x[keep]), np.append(a_edge, a[keep]),
                   np.append(y_edge, y[keep]))
     if value < x_edge:
-        raise ValueError(f"{name} = {value:.4g} {unit} is past the pull-off under {control} "
+        raise OffTheCurve(f"{name} = {value:.4g} {unit} is past the pull-off under {control} "
                          f"control ({x_edge:.4g} {unit}): the sphere comes off")
     if value > xb[-1]:
-        raise ValueError(f"{name} = {value:.4g} {unit} is beyond the contacts marched (up to "
+        raise OffTheCurve(f"{name} = {value:.4g} {unit} is beyond the contacts marched (up to "
                          f"{xb[-1]:.4g} {unit} at a = {ab[-1]:.4g} m)")
     return float(np.interp(value, xb, ab)), float(np.interp(value, xb, yb))
 
@@ -204,4 +209,4 @@ def curve(W, sigma, R, *, mu=None, E=None, mesh_ratio: float = 1.15,
         W=v["W"], sigma=v["sigma"], mu=v["mu"], R=R_)
 
 
-__all__ = ["curve", "ForceCurve", "bead_weight"]
+__all__ = ["curve", "ForceCurve", "OffTheCurve", "bead_weight"]
