@@ -14,7 +14,7 @@ from contactst._sweep import grid as sweep_grid
 from contactst._sweep.grid import SweepSpec
 from contactst._sweep.runner import SweepSummary, run_sweep
 from contactst.solver import MeshOptions, SolverOptions, run_march
-from contactst.solver.options import MAX_PHI_DEG, check
+from contactst.solver.options import MAX_PHI_DEG
 from contactst.solver.records import MarchResult
 from contactst.solver.states import StateWriter
 
@@ -111,11 +111,6 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
     if tension_samples is not None:
         # the fixed-contact curves for equilibria under load (solver/under_load.py)
         spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
-        if spec.solver.growth == "rolling" and spec.solver.tension_samples:
-            raise ValueError("tension samples need growth 'loading' (or 'auto', whose loading "
-                             "marches take them): a contact grown at zero load has no "
-                             "fixed-contact curve")
-        check(replace(spec.solver, growth="loading"))
     return spec
 
 

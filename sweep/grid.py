@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
-from contactst.solver.options import GROWTH, S_MAX, validate
+from contactst.solver.options import GROWTH, S_MAX, check, validate
 
 PARAMETERS = ("s",)  # the sweep's dimensions, in order
 
@@ -69,6 +69,7 @@ class SweepSpec:
             raise ValueError(f"the mesh ratio q must be in (1, 2], got {q}")
         if self.solver.growth not in GROWTH:
             raise ValueError(f"growth must be one of {GROWTH}, got {self.solver.growth!r}")
+        check(self.solver)  # what no march could run with is refused before any runs
         if self.phi_max is not None:
             validate(0.0, self.phi_max, self.solver.growth)
             object.__setattr__(self, "phi_max", float(self.phi_max))
