@@ -97,6 +97,8 @@ def _stored_march_under_load(path: Path, s: float):
     """The march at s of a sweep file, with its fixed-contact curves."""
     from contactst._sweep.store import StoreError, read_march, read_status
 
+    if not path.is_file():
+        raise ValueError(f"table {path} does not exist")
     try:
         status = read_status(path)
     except (OSError, StoreError) as err:
