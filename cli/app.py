@@ -31,6 +31,18 @@ def radius_option():
     return typer.Option("--radius", "-R", help="Sphere radius R, m.")
 
 
+def layer_thickness_option():
+    return typer.Option("--thickness",
+                        help="Thickness h of the gel layer on its rigid base, m, for a table "
+                             "over h/R (--table; contactst sweep --preset thickness).")
+
+
+def poisson_option():
+    return typer.Option("--poisson", "--nu",
+                        help="The gel's Poisson's ratio nu, for a table over nu (--table; "
+                             "contactst sweep --preset poisson); E = 2 mu (1 + nu).")
+
+
 class Growth(str, Enum):
     """How a march grows the contact (SolverOptions.growth); an Enum so the
     command line refuses anything else with exit 2 before any work."""

@@ -30,12 +30,18 @@ def fit(
              "(the documentation's Fitting page).")],
     E: Annotated[Optional[float], typer.Option(
         "--youngs-modulus", "-E",
-        help="Young's modulus E of the gel, Pa (incompressible: mu = E/3). "
-             "Or an E column in the file.")] = None,
+        help="Young's modulus E of the gel, Pa (mu = E / (2 (1 + nu)): E/3 when "
+             "incompressible). Or an E column in the file.")] = None,
     mu: Annotated[Optional[float], shear_modulus_option()] = None,
     units: Annotated[LengthUnit, typer.Option(
-        "--units", help="Length unit of R, d, a and their uncertainties in the file "
+        "--units", help="Length unit of R, d, a, their uncertainties and --thickness "
                         "(um: micrometres).")] = LengthUnit.m,
+    thickness: Annotated[Optional[float], typer.Option(
+        "--thickness", help="Thickness of the gel layer on its rigid base under every bead, "
+                            "in --units, for a table over h/R (--table).")] = None,
+    poisson: Annotated[Optional[float], typer.Option(
+        "--poisson", "--nu", help="The gel's Poisson's ratio, known, for a table over nu "
+                                  "(--table).")] = None,
     shared: Annotated[bool, typer.Option(
         "--shared", help="One W and one sigma for all gels (default: each gel its own).")] = False,
     table: Annotated[Optional[Path], typer.Option(
@@ -73,7 +79,8 @@ def fit(
             raise ValueError(f"--bootstrap must be >= 0, got {bootstrap}")
         if not 0 < level < 1:
             raise ValueError(f"--level must be between 0 and 1, got {level}")
-        beads = load_beads(data, E=E, mu=mu, units=units.value)
+        beads = load_beads(data, E=E, mu=mu, units=units.value, thickness=thickness,
+                           poisson=poisson)
         tab = Table(table)
     except ValueError as err:
         _fail(err, 2)
@@ -122,6 +129,16 @@ def _fail(err, code: int):
     raise typer.Exit(code)
 
 
+def _gel(r, g, key: str) -> float:
+    """A gel's value of a per-bead column of the fit ('nu', 'h')."""
+    return float(r.beads[key][[str(x) for x in r.beads["gel"]].index(str(g))])
+
+
+def _E(r, g) -> float:
+    """Young's modulus of a fitted gel, Pa: E = 2 mu (1 + nu)."""
+    return 2 * r.mu[g] * (1 + _gel(r, g, "nu"))
+
+
 def _mN(v):
     return "n/a" if v is None or not math.isfinite(v) else f"{v * 1e3:.3g}"
 
@@ -135,7 +152,10 @@ def _human(results, table_path, data, units) -> str:
            "W and sigma in mN/m; lengths in " + lu + "; residuals are ln(measured/fitted) in %"]
     for r in results:
         gels = ", ".join(repr(g) for g in r.gels) if any(r.gels) else "(one gel)"
-        mods = "; ".join(f"E = {3 * r.mu[g] / 1e3:.4g} kPa (mu = {r.mu[g] / 1e3:.4g} kPa)"
+        mods = "; ".join(f"E = {_E(r, g) / 1e3:.4g} kPa (mu = {r.mu[g] / 1e3:.4g} kPa"
+                         + (f", nu = {_gel(r, g, 'nu'):g}" if _gel(r, g, "nu") != 0.5 else "")
+                         + (f", layer h = {_gel(r, g, 'h') / scale:.4g} {lu}"
+                            if math.isfinite(_gel(r, g, "h")) else "") + ")"
                          for g in r.gels)
         out.append("")
         out.append(f"gel {gels}: {mods}")
@@ -220,7 +240,9 @@ def _to_json(results, table_path, data, units, shared, plot) -> dict:
         beads = [{k: (_num(v[i]) if isinstance(v[i], float) else v[i]) for k, v in r.beads.items()}
                  for i in range(len(r.beads["R"]))]
         fits.append({
-            "gels": r.gels, "mu": r.mu, "E": {g: 3 * m for g, m in r.mu.items()},
+            "gels": r.gels, "mu": r.mu, "E": {g: _E(r, g) for g in r.gels},
+            "poisson": {g: _gel(r, g, "nu") for g in r.gels},
+            "thickness": {g: _num(_gel(r, g, "h")) for g in r.gels},
             **params,
             "W_over_sigma": {"value": r.W_over_sigma, "ci": [_num(x) for x in r.W_over_sigma_ci],
                              "unit": "dimensionless"},
@@ -243,5 +265,6 @@ def _to_json(results, table_path, data, units, shared, plot) -> dict:
             "units": "SI: W, sigma N/m; lengths m; mu, E Pa; residuals ln(measured/fitted)",
             "reach_codes": {"0": "inside the table", "1": "below the smallest computed contact",
                             "2": "past the largest computed contact",
-                            "3": "s beyond the table's largest", "4": "s below the table's smallest"},
+                            "3": "s beyond the table's largest", "4": "s below the table's smallest",
+                            "5": "h/R or nu outside the table's"},
             "fits": fits}

@@ -12,10 +12,12 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import (app, radius_option, shear_modulus_option, surface_tension_option,
-                  work_of_adhesion_option, youngs_modulus_option)
+from .app import (app, layer_thickness_option, poisson_option, radius_option,
+                  shear_modulus_option, surface_tension_option, work_of_adhesion_option,
+                  youngs_modulus_option)
 
 FIELDS = ("W", "sigma", "mu", "R")
+OPTIONAL_FIELDS = ("thickness", "poisson")
 
 COLUMNS = ("d", "a", "d_over_R", "a_over_R", "phi_deg", "W_over_muR", "W_over_sigma", "s", "regime",
            "surface_share", "source", "error")
@@ -25,6 +27,8 @@ HEADER_ALIASES = {
     "mu": ("mu", "g", "shear_modulus"),
     "E": ("e", "youngs_modulus", "young_modulus"),
     "R": ("r", "radius"),
+    "thickness": ("h", "thickness", "layer_thickness"),
+    "poisson": ("nu", "poisson", "poisson_ratio"),
 }
 
 
@@ -42,11 +46,15 @@ def query(
     mu: Annotated[Optional[float], shear_modulus_option()] = None,
     E: Annotated[Optional[float], youngs_modulus_option()] = None,
     R: Annotated[Optional[float], radius_option()] = None,
+    thickness: Annotated[Optional[float], layer_thickness_option()] = None,
+    poisson: Annotated[Optional[float], poisson_option()] = None,
     table: Annotated[Optional[Path], typer.Option(
-        "--table", help="Sweep file to query (default: the shipped table).")] = None,
+        "--table", help="Sweep file to query (default: the shipped table, the incompressible "
+                        "half-space).")] = None,
     batch: Annotated[Optional[str], typer.Option(
-        "--batch", help="CSV file with a header naming W, sigma, mu or E, R (SI); "
-                        "'-' reads stdin. One output row per input row.")] = None,
+        "--batch", help="CSV file with a header naming W, sigma, mu or E, R (SI), and h or "
+                        "nu for a table over them; '-' reads stdin. One output row per input "
+                        "row.")] = None,
     output: Annotated[Optional[Path], typer.Option(
         "--output", "-o", help="Write the batch results here (default: stdout).")] = None,
     fmt: Annotated[BatchFormat, typer.Option("--format", help="Batch output format.")]
@@ -82,12 +90,16 @@ def query(
     from contactst._query import Table
 
     if load is not None or displacement is not None or density is not None:
+        if thickness is not None or poisson is not None:
+            typer.echo("error: --load, --displacement and --density read the half-space's "
+                       "table under load: drop --thickness and --poisson", err=True)
+            raise typer.Exit(2)
         _under_load(W, sigma, mu, E, R, load, displacement, density, fluid_density, as_json,
                     batch)
         return
     try:
         if batch is not None:
-            if any(v is not None for v in (W, sigma, mu, E, R)) or as_json:
+            if any(v is not None for v in (W, sigma, mu, E, R, thickness, poisson)) or as_json:
                 raise ValueError("--batch takes its inputs from the file: drop the single-query "
                                  "options (and --json; use --format jsonl)")
             header, rows, inputs, errors = _read_batch(batch)
@@ -95,7 +107,8 @@ def query(
             _check_single(W, sigma, mu, E, R)
         tab = Table(table)
         if batch is None:
-            res = tab.query(W, sigma, R, mu=mu, E=E, extrapolate=extrapolate, outside="mask")
+            res = tab.query(W, sigma, R, mu=mu, E=E, thickness=thickness, poisson=poisson,
+                            extrapolate=extrapolate, outside="mask")
     except ValueError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2)
@@ -112,10 +125,10 @@ def query(
         elif row["error"]:
             # No answer: the inputs and the error as one text on stderr, the
             # error on a line of its own; stdout carries answers only.
-            typer.echo(_human(row, res, E is not None, tab.path) + f"\nerror: {row['error']}",
+            typer.echo(_human(row, res, E is not None, tab) + f"\nerror: {row['error']}",
                        err=True)
         else:
-            typer.echo(_human(row, res, E is not None, tab.path))
+            typer.echo(_human(row, res, E is not None, tab))
         if row["error"]:
             raise typer.Exit(1)
         return
@@ -124,9 +137,17 @@ def query(
 
     # Rows that failed to parse get placeholder inputs (their answers are dropped).
     bad = np.array([e is not None for e in errors], dtype=bool)
-    arr = {k: np.where(bad, 1.0, inputs[k]) for k in FIELDS}
-    res = _columns(tab.query(arr["W"], arr["sigma"], arr["R"], mu=arr["mu"],
-                             extrapolate=extrapolate, outside="mask"))
+    placeholder = {"thickness": 1.0, "poisson": 0.5}
+    arr = {k: np.where(bad, placeholder.get(k, 1.0), inputs[k])
+           for k in FIELDS + OPTIONAL_FIELDS if k in inputs}
+    try:
+        answered = tab.query(arr["W"], arr["sigma"], arr["R"], mu=arr["mu"],
+                             thickness=arr.get("thickness"), poisson=arr.get("poisson"),
+                             extrapolate=extrapolate, outside="mask")
+    except ValueError as err:  # the table and the columns do not match
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(2)
+    res = _columns(answered)
     for i, err in enumerate(errors):
         if err is not None:
             for k in COLUMNS:
@@ -244,7 +265,8 @@ def _read_batch(source: str):
             errors[i] = errors[i] or check_value(field, float(vals[i]))
         values[field] = vals
     if "E" in values:
-        values["mu"] = values.pop("E") / 3.0
+        nu = values.get("poisson", 0.5)
+        values["mu"] = values.pop("E") / (2.0 * (1.0 + np.where(np.isfinite(nu), nu, 0.5)))
     return header, rows, values, errors
 
 
@@ -312,15 +334,26 @@ def _write_batch(header: list[str], rows: list[list[str]], res: dict, stream, fm
                             for c in out_cols])
 
 
-def _human(row: dict, res, from_E: bool, table_path) -> str:
+def _human(row: dict, res, from_E: bool, tab) -> str:
+    table_path = tab.path
     values = {"W": res.W, "sigma": res.sigma, "mu": res.mu, "R": res.R}
     mu = values["mu"]
     ws = "inf (sigma = 0)" if row["W_over_sigma"] is None else f"{row['W_over_sigma']:.4g}"
+    gel = ""
+    if tab.axis == "thickness":
+        gel = f", layer h = {res.thickness:.4g} m"
+        extra = f", h/R = {res.thickness / res.R:.4g}"
+    elif tab.axis == "poisson":
+        gel = f", nu = {res.poisson:.4g}"
+        extra = f", nu = {res.poisson:.4g}"
+    else:
+        extra = ""
     lines = [
         f"inputs: W = {values['W']:.4g} N/m, sigma = {values['sigma']:.4g} N/m, "
-        f"mu = {mu:.4g} Pa{f' (E = {3 * mu:.4g} Pa)' if from_E else ''}, R = {values['R']:.4g} m",
+        f"mu = {mu:.4g} Pa{f' (E = {res.E:.4g} Pa)' if from_E else ''}, R = {values['R']:.4g} m"
+        + gel,
         f"dimensionless: s = sigma/(mu R) = {row['s']:.4g}, W/(mu R) = {row['W_over_muR']:.4g}, "
-        f"W/sigma = {ws}",
+        f"W/sigma = {ws}{extra}",
     ]
     if row["error"] is None:
         lines += [
@@ -333,7 +366,8 @@ def _human(row: dict, res, from_E: bool, table_path) -> str:
             f"source: {'FE table ' + str(table_path) if row['source'] == 'table' else row['source']}",
         ]
     if "theory" in row:
-        lines.append("closed forms (dimensionless; in brackets: their error against the answer above):")
+        lines.append("closed forms (dimensionless; in brackets: their error against the answer above"
+                     + ("; they are the incompressible half-space's" if tab.axis else "") + "):")
         for name, th in row["theory"].items():
             parts = []
             for key, label in (("d_over_R", "d/R"), ("a_over_R", "a/R")):

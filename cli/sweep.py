@@ -130,15 +130,27 @@ def sweep(
 def export(
     table: Annotated[Path, typer.Argument(help="A sweep file (HDF5).")],
     output: Annotated[Optional[Path], typer.Option(
-        "--output", "-o", help="CSV file (default: stdout).")] = None,
+        "--output", "-o", help="CSV file (default: stdout); with --hdf5 the HDF5 copy.")] = None,
+    hdf5: Annotated[bool, typer.Option(
+        "--hdf5", help="Instead of CSV, a small HDF5 copy of the sweep file with what the "
+                       "query and the fit read (every march's attributes and per-size data, "
+                       "table and held-out), without surface profiles and load curves; not "
+                       "resumable.")] = False,
 ) -> None:
     """Write a sweep file's triads as CSV: one row per contact size (s, phi_deg,
-    a/R, d/R, W/(mu R), W/sigma, Gamma, ...; all dimensionless)."""
+    a/R, d/R, W/(mu R), W/sigma, Gamma, ...; all dimensionless); or, with
+    --hdf5, its triads-only HDF5 copy."""
     import sys
 
-    from contactst._sweep.export import export_csv
+    from contactst._sweep.export import export_csv, export_triads_h5
 
     try:
+        if hdf5:
+            if output is None:
+                raise ValueError("--hdf5 needs --output FILE.h5")
+            n = export_triads_h5(table, output)
+            typer.echo(f"{n} marches copied to {output} ({output.stat().st_size / 1e6:.2f} MB)")
+            return
         if output is None:
             n = export_csv(table, sys.stdout)
         else:

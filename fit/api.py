@@ -11,14 +11,16 @@ import numpy as np
 from contactst._query import Table
 
 from .core import LEVEL, PRIOR, BadData, FitError, FitResult, fit_beads
-from .data import Beads, beads_from_columns, read_beads, set_modulus
+from .data import Beads, beads_from_columns, read_beads, set_gel, set_modulus
 from .surface import Surface
 
 
-def load_beads(beads, *, E=None, mu=None, units: str = "m") -> Beads:
+def load_beads(beads, *, E=None, mu=None, units: str = "m", thickness=None,
+               poisson=None) -> Beads:
     """The beads of a CSV path, a mapping (or numpy structured array) of
     bead columns, or a Beads, in SI units with every bead's modulus set
-    (from E or mu, Pa, or the beads' own column).  A ValueError naming
+    (from E or mu, Pa, or the beads' own column) and its gel's layer
+    thickness (in `units`) and Poisson's ratio where given.  A ValueError naming
     what is wrong."""
     if isinstance(beads, Beads):
         b = beads.select(np.ones(len(beads), bool))  # a copy: the modulus is set in place
@@ -29,11 +31,15 @@ def load_beads(beads, *, E=None, mu=None, units: str = "m") -> Beads:
     else:
         raise ValueError("beads must be a CSV path, a mapping of columns (R, d and/or a, ...), "
                          f"a numpy structured array or a Beads, got {type(beads).__name__}")
+    from .data import LENGTH_UNITS
+
+    set_gel(b, None if thickness is None else thickness * LENGTH_UNITS[units], poisson)
     set_modulus(b, E, mu)
     return b
 
 
-def fit(beads, *, E=None, mu=None, units: str = "m", gel: str | None = None,
+def fit(beads, *, E=None, mu=None, units: str = "m", thickness=None, poisson=None,
+        gel: str | None = None,
         shared: bool = False, table: Table | str | Path | None = None, level: float = LEVEL,
         bootstrap: int = 0, seed: int | None = 0, W_range=PRIOR, sigma_range=PRIOR) -> FitResult:
     """Work of adhesion W and surface tension sigma from beads on a gel of
@@ -47,10 +53,16 @@ def fit(beads, *, E=None, mu=None, units: str = "m", gel: str | None = None,
         gel (label), E or mu (the gel's modulus, Pa); lengths in `units`;
         NaN where d or a was not measured.
     E, mu : float, optional
-        The gel's Young's or shear modulus, Pa (E = 3 mu), when the beads
-        carry no modulus column; not both.
+        The gel's Young's or shear modulus, Pa (E = 2 mu (1 + nu): 3 mu when
+        incompressible), when the beads carry no modulus column; not both.
     units : {'m', 'mm', 'um', 'nm'}
         Length unit of R, d, a and their uncertainties.
+    thickness : float, optional
+        Thickness of the gel layer under every bead, in `units` (as R),
+        for a table over h/R (`contactst sweep --preset thickness`).
+    poisson : float, optional
+        The gel's Poisson's ratio, known, for a table over nu (`contactst
+        sweep --preset poisson`).
     gel : str, optional
         Fit the beads of this gel only.  Beads of several gels need it, or
         `shared`.
@@ -107,7 +119,7 @@ def fit(beads, *, E=None, mu=None, units: str = "m", gel: str | None = None,
         raise ValueError(f"bootstrap must be >= 0, got {bootstrap}")
     if not 0 < level < 1:
         raise ValueError(f"level must be between 0 and 1, got {level}")
-    b = load_beads(beads, E=E, mu=mu, units=units)
+    b = load_beads(beads, E=E, mu=mu, units=units, thickness=thickness, poisson=poisson)
     gels = b.gels
     if gel is not None:
         if shared:
@@ -120,6 +132,7 @@ def fit(beads, *, E=None, mu=None, units: str = "m", gel: str | None = None,
                          "fit one with gel=..., or all with one W and sigma with shared=True")
     tab = table if isinstance(table, Table) else Table(table)
     surface = Surface(tab.interpolant, source=str(tab.path))
+    surface.axis_of(b)  # a ValueError now if the beads' gel and the table do not match
     return fit_beads(b, surface, prior_W=W_range, prior_sigma=sigma_range, level=level,
                      bootstrap=bootstrap, seed=seed)
 

@@ -240,7 +240,7 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     d_fit, a_fit = _model(best, beads, surface, continued=False)
     share = np.exp(best[1] - best[0]) * d_fit[used] / beads.R[used]
     excluded = [(int(beads.line[i]), str(beads.gel[i]), float(beads.R[i]),
-                 surface.reason(int(code[i]), *_groups(beads, best, i)))
+                 surface.reason(int(code[i]), *_groups(beads, best, i, surface)))
                 for i in np.flatnonzero(~used)]
     gels = list(dict.fromkeys(beads.gel.tolist()))
     mu = {g: float(beads.mu[beads.gel == g][0]) for g in gels}
@@ -350,7 +350,7 @@ def _margins(b, surface, theta):
     (or ln s past the largest s); <= 0 inside."""
     W, sig = np.exp(theta)
     X, s = W / (b.mu * b.R), sig / (b.mu * b.R)
-    lo, hi = surface.interp.limits(s)
+    lo, hi = surface.interp.limits(s, surface.axis_of(b))
     u = np.log(X)
     m = np.maximum(u - hi, lo - u)
     with np.errstate(divide="ignore"):
@@ -374,7 +374,7 @@ def _no_consistent_set(beads, obs, surface, theta, code):
     out = np.flatnonzero(code != INSIDE)
     W, sig = np.exp(theta)
     named = "; ".join(f"R = {beads.R[i] * 1e6:.4g} um (line {beads.line[i]}): "
-                      f"{surface.reason(int(code[i]), *_groups(beads, theta, i))}"
+                      f"{surface.reason(int(code[i]), *_groups(beads, theta, i, surface))}"
                       for i in out)
     msg = (f"no set of {MIN_BEADS} or more beads ({MIN_OBSERVATIONS} or more values) stays "
            "inside the table's reach at its own best fit, so W and sigma cannot be fitted on "
@@ -394,9 +394,10 @@ def _model(theta, b: Beads, surface: Surface, continued: bool):
     reach unless `continued`."""
     W, sig = np.exp(theta)
     X, s = W / (b.mu * b.R), sig / (b.mu * b.R)
-    d, a = surface.continued(X, s)
+    t = surface.axis_of(b)
+    d, a = surface.continued(X, s, t)
     if not continued:
-        inside = surface.reach(X, s) == INSIDE
+        inside = surface.reach(X, s, t) == INSIDE
         d, a = np.where(inside, d, np.nan), np.where(inside, a, np.nan)
     return d * b.R, a * b.R
 
@@ -411,16 +412,18 @@ def _residuals(theta, b, obs, surface, mask):
         return np.log(obs.y[mask] / m) / obs.u[mask]
 
 
-def _groups(b, theta, i):
-    """W/(mu R) and s of bead i at theta (dimensionless)."""
+def _groups(b, theta, i, surface):
+    """W/(mu R), s and the table's further parameter (h/R, nu or None) of
+    bead i at theta (dimensionless)."""
     W, sig = np.exp(theta)
     muR = b.mu[i] * b.R[i]
-    return float(W / muR), float(sig / muR)
+    t = surface.axis_of(b)
+    return float(W / muR), float(sig / muR), None if t is None else float(t[i])
 
 
 def _codes(b, surface, theta):
     W, sig = np.exp(theta)
-    return surface.reach(W / (b.mu * b.R), sig / (b.mu * b.R))
+    return surface.reach(W / (b.mu * b.R), sig / (b.mu * b.R), surface.axis_of(b))
 
 
 def _starts(b: Beads, lb, ub) -> list[Start]:
@@ -513,7 +516,7 @@ def _bootstrap(b, obs, surface, mask, best, r, dof, lb, ub, n_boot, seed, level)
 def _bead_table(b, used, code, d_fit, a_fit, rel):
     n = len(b)
     return {"line": b.line.tolist(), "gel": [str(g) for g in b.gel], "R": b.R.tolist(),
-            "mu": b.mu.tolist(),
+            "mu": b.mu.tolist(), "h": b.h.tolist(), "nu": b.nu.tolist(),
             "d": b.d.tolist(), "d_fit": d_fit.tolist(), "d_residual": rel[:n].tolist(),
             "a": b.a.tolist(), "a_fit": a_fit.tolist(), "a_residual": rel[n:].tolist(),
             "d_err": b.d_err.tolist(), "a_err": b.a_err.tolist(),
@@ -530,10 +533,15 @@ def fitted_curves(res: FitResult, surface: Surface, n: int = 60, R_range=None) -
     lo, hi = R_range if R_range is not None else (R_all.min() / 1.3, R_all.max() * 1.3)
     R = np.geomspace(lo, hi, n)
     out = {}
+    gel_of = np.asarray(res.beads["gel"], dtype=object)
     for g in res.gels:
         mu = res.mu[g]
         X, s = res.W / (mu * R), res.sigma / (mu * R)
-        d, a, code, _ = surface.interp.evaluate(X, s)
+        first = int(np.flatnonzero(gel_of == g)[0])
+        axis = surface.interp.axis
+        t = (res.beads["h"][first] / R if axis == "thickness" else
+             np.full(R.shape, res.beads["nu"][first]) if axis == "poisson" else None)
+        d, a, code, _ = surface.interp.evaluate(X, s, t)
         out[g] = {"R": R.tolist(), "d_fit": (d * R).tolist(), "a_fit": (a * R).tolist(),
                   "d_jkr": (jkr_depth_from_w(X) * R).tolist(),
                   "a_jkr": (jkr_contact_radius(X) * R).tolist()}

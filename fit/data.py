@@ -54,6 +54,17 @@ class Beads:
     mu: np.ndarray      # shear modulus of the bead's gel, Pa (NaN: not given in the file)
     gel: np.ndarray     # labels (str)
     line: np.ndarray    # line number in the file, for messages
+    h: np.ndarray = None   # thickness of the bead's gel layer, m (inf: a half-space)
+    nu: np.ndarray = None  # Poisson's ratio of the bead's gel (0.5: incompressible)
+    mu_from_E: np.ndarray = None  # mu read from an E column as E/3 (rescaled by set_gel)
+
+    def __post_init__(self):
+        if self.mu_from_E is None:
+            self.mu_from_E = np.zeros(self.R.shape, bool)
+        if self.h is None:
+            self.h = np.full(self.R.shape, np.inf)
+        if self.nu is None:
+            self.nu = np.full(self.R.shape, 0.5)
 
     def __len__(self) -> int:
         return self.R.size
@@ -114,31 +125,51 @@ def beads_from_columns(columns, units: str = "m", where: str = "input") -> Beads
             raise ValueError(f"{where}, column {cols[f]}: every bead needs a finite value")
     gel = got["gel"] if got["gel"] is not None else np.full(n, "", dtype=object)
     beads = Beads(R=length("R"), d=length("d"), a=length("a"), d_err=length("d_err"),
-                  a_err=length("a_err"), mu=mu, gel=gel, line=np.arange(n) + 1)
+                  a_err=length("a_err"), mu=mu, gel=gel, line=np.arange(n) + 1,
+                  mu_from_E=np.full(n, got["E"] is not None))
     check_beads(beads, units, where)
     return beads
 
 
+def set_gel(beads: Beads, thickness=None, poisson=None) -> None:
+    """The gel's layer thickness h (m) and Poisson's ratio nu on every bead
+    (one film under all of them), or the half-space's inf and 0.5; a
+    ValueError for values out of range.  Before set_modulus, which turns E
+    into mu through nu."""
+    if thickness is not None:
+        if not (math.isfinite(thickness) and thickness > 0):
+            raise ValueError(f"the layer thickness must be a finite number > 0 m, got {thickness}")
+        beads.h[:] = thickness
+    if poisson is not None:
+        if not (math.isfinite(poisson) and -1 < poisson <= 0.5):
+            raise ValueError(f"Poisson's ratio must be in (-1, 0.5], got {poisson}")
+        # an E column was read as E / 3 (incompressible): E = 2 mu (1 + nu)
+        beads.mu[beads.mu_from_E] *= 3.0 / (2.0 * (1.0 + poisson))
+        beads.nu[:] = poisson
+
+
 def set_modulus(beads: Beads, E=None, mu=None) -> None:
-    """mu of every bead from E or mu (Pa) or the beads' own column; one
-    modulus per gel.  A ValueError naming what is missing or implausible."""
+    """mu of every bead from E or mu (Pa) or the beads' own column (E = 2 mu
+    (1 + nu), with the beads' nu); one modulus per gel.  A ValueError naming
+    what is missing or implausible."""
     in_file = bool(np.any(np.isfinite(beads.mu)))
     if E is not None and mu is not None:
         raise ValueError("give the Young's modulus E or the shear modulus mu, not both")
-    given = E / 3.0 if E is not None else mu
+    given = E / (2.0 * (1.0 + beads.nu)) if E is not None else mu
     name = "E" if E is not None else "mu"
     if given is not None:
         if in_file:
             raise ValueError(f"the beads have a modulus column and {name} is given too: keep one")
-        if not (math.isfinite(given) and given > 0):
-            raise ValueError(f"{name} must be a finite number > 0 Pa, got "
-                             f"{E if E is not None else mu}")
+        value = E if E is not None else mu
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0 Pa, got {value}")
         beads.mu[:] = given
     elif not in_file:
         raise ValueError("missing the gel's modulus: E or mu in Pa (--youngs-modulus or "
                          "--shear-modulus), or an E or mu column with the beads")
-    if np.any(3 * beads.mu < E_MIN_PLAUSIBLE):
-        raise ValueError(f"E = {3 * float(np.min(beads.mu)):g} Pa is softer than any gel: the "
+    E_all = 2 * beads.mu * (1 + beads.nu)
+    if np.any(E_all < E_MIN_PLAUSIBLE):
+        raise ValueError(f"E = {float(np.min(E_all)):g} Pa is softer than any gel: the "
                          "modulus is in Pa (3 kPa is 3e3)")
     for g in dict.fromkeys(beads.gel.tolist()):
         m = beads.mu[beads.gel == g]
@@ -207,7 +238,8 @@ def read_beads(path: str | Path, units: str = "m") -> Beads:
         gel = np.array([raw[j].strip() for raw in body], dtype=object)
     else:
         gel = np.full(n, "", dtype=object)
-    beads = Beads(R=R, d=d, a=a, d_err=d_err, a_err=a_err, mu=mu, gel=gel, line=line)
+    beads = Beads(R=R, d=d, a=a, d_err=d_err, a_err=a_err, mu=mu, gel=gel, line=line,
+                  mu_from_E=np.full(n, "E" in cols))
     check_beads(beads, units, str(path))
     return beads
 

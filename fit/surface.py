@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from contactst._query.interpolant import (BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL,
-                                         Interpolant, contact_line_angle, v_limits, v_of)
+from contactst._query.interpolant import (AXIS_LABEL, AXIS_OUTSIDE, BELOW_SMALLEST, BEYOND_LARGEST,
+                                         S_TOO_LARGE, S_TOO_SMALL, Interpolant, contact_line_angle,
+                                         v_of)
 from contactst.theory import style_depth
 
 
@@ -21,46 +22,88 @@ class Surface:
         self.interp = interp
         self.source = source  # the table file the interpolant comes from
         g = interp.grid
-        # The same bilinear reading of the same grid as Interpolant.evaluate
-        # inside the reach; outside, the coordinates are clipped to the grid.
-        self._cd = RegularGridInterpolator((g.u, g.v), g.c_d, method="linear")
-        self._cphi = RegularGridInterpolator((g.u, g.v), g.c_phi, method="linear")
+        # The same reading of the same grid as Interpolant.evaluate inside
+        # the reach (bilinear in u, v; linear in the further parameter's
+        # coordinate between layers); outside, the coordinates are clipped
+        # to the grid.
+        self._cd = [RegularGridInterpolator((g.u, g.v), g.c_d[..., k], method="linear")
+                    for k in range(g.c_d.shape[-1])]
+        self._cphi = [RegularGridInterpolator((g.u, g.v), g.c_phi[..., k], method="linear")
+                      for k in range(g.c_phi.shape[-1])]
         self._box = (g.u[0], g.u[-1], g.v[0], g.v[-1])
 
-    def continued(self, X, s):
+    def axis_of(self, beads):
+        """The further parameter of the table per bead (h/R or nu), None for
+        a table over s alone; a ValueError where the beads' gel does not
+        match the table (a layer on a half-space table, and so on)."""
+        axis = self.interp.axis
+        layer, compressible = np.isfinite(beads.h).any(), bool((beads.nu != 0.5).any())
+        if axis != "thickness" and layer:
+            raise ValueError(f"the beads sit on a layer of given thickness, but {self.source} "
+                             "has no layers (a table over thickness: contactst sweep --preset "
+                             "thickness)")
+        if axis != "poisson" and compressible:
+            raise ValueError(f"the beads' gel has Poisson's ratio {float(beads.nu[0]):g}, but "
+                             f"{self.source} is incompressible (a table over nu: contactst sweep "
+                             "--preset poisson)")
+        if axis == "thickness":
+            if not layer:
+                raise ValueError(f"{self.source} is a table over layers (h/R): give the layer "
+                                 "thickness")
+            return beads.h / beads.R
+        if axis == "poisson":
+            return beads.nu
+        return None
+
+    def continued(self, X, s, t=None):
         """d/R, a/R: the FE surface inside the reach, continued smoothly
         beyond it (a/R = sin phi, as in Interpolant.evaluate)."""
         X, s = np.broadcast_arrays(np.asarray(X, float), np.asarray(s, float))
         u0, u1, v0, v1 = self._box
         pts = np.column_stack([np.clip(np.log(X).ravel(), u0, u1),
                                np.clip(v_of(s, X).ravel(), v0, v1)])
-        d = style_depth(X, s) * np.exp(self._cd(pts).reshape(X.shape))
-        a = np.sin(contact_line_angle(d, self._cphi(pts).reshape(X.shape)))
+        wk = self.interp.layer_weights(np.broadcast_to(np.nan if t is None else t, X.shape))
+        wk = wk.reshape(X.size, -1)
+
+        def read(layers):
+            out = np.zeros(X.size)
+            for k in np.flatnonzero(wk.any(axis=0)):
+                out += wk[:, k] * layers[k](pts)
+            return out.reshape(X.shape)
+
+        d = style_depth(X, s) * np.exp(read(self._cd))
+        a = np.sin(contact_line_angle(d, read(self._cphi)))
         return d, a
 
-    def reach(self, X, s):
+    def reach(self, X, s, t=None):
         """The table's limit codes (INSIDE = 0: the table answers)."""
-        _, _, code, _ = self.interp.evaluate(X, s)
+        _, _, code, _ = self.interp.evaluate(X, s, t)
         return code
 
-    def reason(self, code: int, X: float, s: float) -> str:
-        """Why the table has no answer at W/(mu R) = X, s (a limit code)."""
-        g = self.interp.grid
-        j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
-        lo = float(np.exp(self.interp.limits(s)[0]))
-        here = f"W/(mu R) = {X:.3g} at s = sigma/(mu R) = {s:.3g}"
+    def reason(self, code: int, X: float, s: float, t: float | None = None) -> str:
+        """Why the table has no answer at W/(mu R) = X, s (and t: h/R or nu)
+        (a limit code)."""
+        interp = self.interp
+        m = interp.nearest_march(s, t)
+        lo = float(np.exp(interp.limits(s, t)[0]))
+        label = AXIS_LABEL.get(interp.axis, "")
+        here = f"W/(mu R) = {X:.3g} at s = sigma/(mu R) = {s:.3g}" + (
+            f", {label} = {t:.3g}" if interp.axis else "")
+        at = f"s = {m['s']:g}" + (f", {label} = {m['value']:g}" if interp.axis else "")
         if code == BEYOND_LARGEST:
-            reach = float(self.interp.evaluate(X, s)[3])  # also where phi passes phi_limit
+            reach = float(interp.evaluate(X, s, t)[3])  # also where phi passes phi_limit
             return (f"past the largest computed contact: {here}, where the table reaches "
                     f"W/(mu R) = {reach:.3g}, contact line at "
-                    f"{float(self.interp.phi_limit(s)):.0f} deg (its nearest march, "
-                    f"s = {g.march_s[j]:g}, reaches a/R = {g.march_a_hi[j]:.3g}, "
-                    f"{g.march_phi_hi[j]:.0f} deg)")
+                    f"{float(interp.phi_limit(s, t)):.0f} deg (its nearest march, "
+                    f"{at}, reaches a/R = {m['a_hi']:.3g}, {m['phi_hi']:.0f} deg)")
         if code == BELOW_SMALLEST:
             return (f"below the smallest computed contact: {here}, where the table starts at "
-                    f"W/(mu R) = {lo:.3g} (a/R about {g.march_a_lo[j]:.3g})")
+                    f"W/(mu R) = {lo:.3g} (a/R about {m['a_lo']:.3g})")
         if code == S_TOO_LARGE:
-            return f"{here}: s beyond the table's largest s = {g.march_s[-1]:g}"
+            return f"{here}: s beyond the table's largest s = {interp.s_max:g}"
         if code == S_TOO_SMALL:
-            return f"{here}: s below the table's smallest s = {g.march_s[0]:g}"
+            return f"{here}: s below the table's smallest s = {interp.s_min:g}"
+        if code == AXIS_OUTSIDE:
+            t_lo, t_hi = interp.axis_range
+            return f"{here}: {label} outside the table's {t_lo:g} to {t_hi:g}"
         return "inside"

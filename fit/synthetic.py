@@ -16,12 +16,17 @@ from .data import Beads
 
 
 def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 0.03,
-                    seed: int | None = 0, gel: str = "", rng=None):
+                    seed: int | None = 0, gel: str = "", rng=None, thickness: float | None = None,
+                    poisson: float | None = None):
     """(beads inside the reach, radii left out).  SI units: W, sigma N/m,
-    E Pa (mu = E/3), R m."""
+    E Pa (mu = E / (2 (1 + nu)): E/3 when incompressible), R m; on a layer
+    of `thickness` (m) or a gel of Poisson's ratio `poisson` for an
+    interpolant over h/R or nu."""
     R = np.asarray(R, float)
-    mu = E / 3.0
-    res = answer(W, sigma, mu, R, interp)
+    nu = 0.5 if poisson is None else float(poisson)
+    mu = E / (2.0 * (1.0 + nu))
+    t = thickness / R if interp.axis == "thickness" else nu if interp.axis == "poisson" else None
+    res = answer(W, sigma, mu, R, interp, t=t)
     rng = np.random.default_rng(seed) if rng is None else rng
     eps = rng.standard_normal((2, R.size))
     ok = np.array([e is None for e in res["error"]], dtype=bool)
@@ -30,7 +35,9 @@ def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 
     n = int(ok.sum())
     beads = Beads(R=R[ok], d=d[ok], a=a[ok], d_err=np.full(n, np.nan), a_err=np.full(n, np.nan),
                   mu=np.full(n, mu), gel=np.full(n, gel, dtype=object),
-                  line=np.flatnonzero(ok) + 2)
+                  line=np.flatnonzero(ok) + 2,
+                  h=np.full(n, np.inf if thickness is None else float(thickness)),
+                  nu=np.full(n, nu))
     return beads, R[~ok]
 
 

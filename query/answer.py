@@ -7,12 +7,13 @@ import math
 
 import numpy as np
 
-from .interpolant import (BEYOND_LARGEST, INSIDE, S_TOO_LARGE, S_TOO_SMALL, Interpolant,
-                          extrapolated, regime, surface_share, v_limits)
+from .interpolant import (AXIS_LABEL, AXIS_OUTSIDE, BEYOND_LARGEST, INSIDE, S_TOO_LARGE,
+                          S_TOO_SMALL, Interpolant, extrapolated, regime, surface_share)
 
 FIELDS = ("W", "sigma", "mu", "R")
 FIELD_NAMES = {"W": "work of adhesion W", "sigma": "surface tension sigma",
-               "mu": "shear modulus mu", "E": "Young's modulus E", "R": "sphere radius R"}
+               "mu": "shear modulus mu", "E": "Young's modulus E", "R": "sphere radius R",
+               "thickness": "layer thickness h", "poisson": "Poisson's ratio nu"}
 # Engulfed: a depth of two radii puts the whole sphere below the far surface,
 # with no contact line left on it.  Eq (12)'s depth reaches it only where
 # elasticity no longer holds the sphere: in the liquid limit eq (12) is
@@ -24,22 +25,30 @@ EXTRAPOLATE_HINT = "--extrapolate, or extrapolate=True in Python, answers with e
 def check_value(field: str, value: float) -> str | None:
     """None if `value` is a valid `field`, else the reason it is not."""
     name = FIELD_NAMES[field]
+    if field == "thickness":  # inf: the half-space, a table's thickest layer can be one
+        return None if value > 0 else f"{name} must be > 0 m (inf: a half-space), got {value}"
     if not math.isfinite(value):
         return f"{name} must be a finite number, got {value}"
     if field == "sigma":
         return None if value >= 0 else f"{name} must be >= 0 N/m, got {value}"
-    unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m"}[field]
+    if field == "poisson":
+        return None if -1 < value <= 0.5 else f"{name} must be in (-1, 0.5], got {value}"
+    unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m", "thickness": "m"}[field]
     return None if value > 0 else f"{name} must be > 0 {unit}, got {value}"
 
 
 def check_column(field: str, values: np.ndarray) -> np.ndarray:
     """Vectorised check_value: a boolean mask of the invalid entries."""
     with np.errstate(invalid="ignore"):
+        if field == "thickness":
+            return ~(values > 0)
+        if field == "poisson":
+            return ~(np.isfinite(values) & (values > -1) & (values <= 0.5))
         ok = np.isfinite(values) & ((values >= 0) if field == "sigma" else (values > 0))
     return ~ok
 
 
-def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> dict:
+def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False, t=None) -> dict:
     """Vectorised over the inputs (SI: N/m, N/m, Pa, m).
 
     Returns arrays d, a [m], d_over_R, a_over_R, phi_deg (the contact line's
@@ -49,8 +58,14 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     and error (None or the message) per entry.  Inputs must already be
     valid numbers (check_value).  Outside the table with `extrapolate`,
     eq (12) answers wherever its depth is short of engulfing the sphere
-    (d < 2R)."""
+    (d < 2R).  `t`: the value of the table's further parameter per entry
+    (h/R or nu), for a table that spans one; such a table does not
+    extrapolate (eqs 12-13 hold for the incompressible half-space)."""
+    if interp.axis and extrapolate:
+        raise ValueError(f"a table over s and {AXIS_LABEL[interp.axis]} does not extrapolate: "
+                         "eqs (12)-(13) are the incompressible half-space's")
     W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
+    t = None if t is None else np.broadcast_to(np.asarray(t, float), W.shape)
     with np.errstate(all="ignore"):
         X = W / (mu * R)
         s = sigma / (mu * R)
@@ -62,7 +77,7 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     s = np.where(unusable, 0.0, s)
     with np.errstate(divide="ignore"):
         Y = np.where(sigma > 0, W / np.where(sigma > 0, sigma, 1.0), np.inf)
-    d, a, code, nearest = interp.evaluate(X, s, extrapolate=extrapolate)
+    d, a, code, nearest = interp.evaluate(X, s, t, extrapolate=extrapolate)
     errors = np.full(X.shape, None, dtype=object)
     for i in np.flatnonzero(unusable):
         errors.flat[i] = ("W/(mu R) or sigma/(mu R) is not a finite positive number in floating "
@@ -70,7 +85,8 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     source = np.where(code == INSIDE, "table", "eqs 12-13 (extrapolated)").astype(object)
     for i in np.flatnonzero((code != INSIDE) & ~unusable) if not extrapolate else []:
         errors.flat[i] = _limit_message(int(code.flat[i]), float(nearest.flat[i]), float(X.flat[i]),
-                                        float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp)
+                                        float(s.flat[i]), float(mu.flat[i]), float(R.flat[i]), interp,
+                                        None if t is None else float(t.flat[i]))
     # Inside the table the FE found the equilibrium (elasticity carries part
     # of the energy, so W/sigma can exceed 2 at small s).  Outside it eq (12)
     # has a root for any W and s; only a root that sinks the sphere by its
@@ -90,7 +106,7 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
     safe_d = np.where(failed, 1.0, d)
     # Outside the table (extrapolated) a and phi come from eq (12)'s d by
     # the same geometry (interpolant.extrapolated), so they agree.
-    phi = np.where(code == INSIDE, interp.contact_angle(X, s, safe_d),
+    phi = np.where(code == INSIDE, interp.contact_angle(X, s, safe_d, t),
                    extrapolated(safe_d, s)[1])
     phi = np.where(failed, np.nan, phi)
     share = surface_share(X, s, d)
@@ -101,24 +117,34 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False) -> d
 
 
 def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: float,
-                   interp: Interpolant) -> str:
-    g = interp.grid
+                   interp: Interpolant, t: float | None = None) -> str:
+    if code == AXIS_OUTSIDE:
+        label = AXIS_LABEL[interp.axis]
+        lo, hi = interp.axis_range
+        hint = (" (a layer thicker than the table's thickest: the half-space table, without a "
+                "thickness, is its limit)" if interp.axis == "thickness" and t > hi else "")
+        return f"{label} = {t:.4g} is outside the table's {label} from {lo:g} to {hi:g}{hint}"
     if code == S_TOO_LARGE:
         return (f"s = sigma/(mu R) = {s:.4g} is beyond the table's largest s = {nearest:g}; "
                 f"the largest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
-                f"({EXTRAPOLATE_HINT})")
+                f"({_hint(interp)})")
     if code == S_TOO_SMALL:
         return (f"s = sigma/(mu R) = {s:.4g} is below the table's smallest s = {nearest:g}; "
                 f"the smallest valid sigma for this mu and R is {nearest * mu * R:.4g} N/m "
-                f"({EXTRAPOLATE_HINT})")
-    j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
+                f"({_hint(interp)})")
+    m = interp.nearest_march(s, t)
+    at = f"s = {m['s']:g}" + (f", {AXIS_LABEL[interp.axis]} = {m['value']:g}" if interp.axis else "")
     if code == BEYOND_LARGEST:
         what = (f"contact beyond the largest computed at this s (the table holds contact "
-                f"lines up to {float(interp.phi_limit(s)):.0f} deg here; its nearest march, "
-                f"s = {g.march_s[j]:g}, reaches a/R = {g.march_a_hi[j]:.3g}, contact line at "
-                f"{g.march_phi_hi[j]:.0f} deg)")
+                f"lines up to {float(interp.phi_limit(s, t)):.0f} deg here; its nearest march, "
+                f"{at}, reaches a/R = {m['a_hi']:.3g}, contact line at {m['phi_hi']:.0f} deg)")
     else:
         what = (f"contact smaller than the smallest computed (about a/R = "
-                f"{g.march_a_lo[j]:.3g} at the nearest table s = {g.march_s[j]:g})")
+                f"{m['a_lo']:.3g} at the nearest table march, {at})")
     return (f"W/(mu R) = {X:.4g}: {what}; the nearest valid W is {nearest * mu * R:.4g} N/m "
-            f"(W/(mu R) = {nearest:.4g}) ({EXTRAPOLATE_HINT})")
+            f"(W/(mu R) = {nearest:.4g}) ({_hint(interp)})")
+
+
+def _hint(interp: Interpolant) -> str:
+    return ("a table over a layer or Poisson's ratio does not extrapolate" if interp.axis
+            else EXTRAPOLATE_HINT)

@@ -1,10 +1,12 @@
 """The read side as a Python API: `query` and `Table`.
 
 A query takes SI inputs, W (J/m^2 = N/m), sigma (N/m), R (m) and mu or E
-(Pa; the gel is incompressible, E = 3 mu), forms W/(mu R) and s =
-sigma/(mu R), and reads d/R and the contact line's polar angle off the FE
-table's interpolant (query/interpolant.py); a/R = sin phi.  Scalars or numpy
-arrays, broadcast against each other.
+(Pa; E = 2 mu (1 + nu), 3 mu for the incompressible gel), forms W/(mu R)
+and s = sigma/(mu R), and reads d/R and the contact line's polar angle off
+the FE table's interpolant (query/interpolant.py); a/R = sin phi.  A table
+over a layer's thickness also takes the thickness h (m), and one over
+Poisson's ratio takes nu.  Scalars or numpy arrays, broadcast against each
+other.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ import numpy as np
 
 from .answer import FIELD_NAMES, answer, check_column, check_value
 from .cache import load_interpolant
-from .interpolant import INSIDE, Interpolant
-from .table import provenance, require_s_only, shipped_table, stored_marches
+from .interpolant import AXIS_LABEL, INSIDE, Interpolant
+from .table import AXIS_DEFAULTS, provenance, shipped_table, stored_marches, table_parameters
 
 EXTRAPOLATED = "eqs (12)-(13)"  # Style et al.'s approximation, outside the table
 OUTSIDE_CHOICES = ("raise", "mask")
@@ -84,6 +86,10 @@ class QueryResult:
         extrapolated' for a mixture.
     W, sigma, mu, R : float or ndarray
         The inputs (N/m, N/m, Pa, m), mu from E where E was given.
+    thickness : float or ndarray
+        The gel layer's thickness h, m (inf: the half-space).
+    poisson : float or ndarray
+        The gel's Poisson's ratio nu, dimensionless (0.5: incompressible).
     """
 
     d: float | np.ndarray
@@ -104,11 +110,13 @@ class QueryResult:
     sigma: float | np.ndarray
     mu: float | np.ndarray
     R: float | np.ndarray
+    thickness: float | np.ndarray = np.inf
+    poisson: float | np.ndarray = 0.5
 
     @property
     def E(self):
-        """Young's modulus, Pa (E = 3 mu: incompressible)."""
-        return 3 * self.mu
+        """Young's modulus, Pa: E = 2 mu (1 + nu) (3 mu when incompressible)."""
+        return 2 * self.mu * (1 + np.asarray(self.poisson)[()])
 
 
 @dataclass(frozen=True)
@@ -124,6 +132,8 @@ class March:
     status: str               # 'complete' or 'partial' (stopped before phi_max; see failure)
     failure: str              # why a partial march stopped ('' if complete)
     attrs: dict               # every attribute of the march's group (solver options, times)
+    thickness: float = np.inf  # h/R of the gel layer (inf: the half-space)
+    poisson: float = 0.5       # the gel's Poisson's ratio
 
     def __len__(self) -> int:
         return self.W_over_muR.size
@@ -143,6 +153,12 @@ class Table:
         The file.
     s : ndarray
         The s = sigma/(mu R) values of its marches, ascending (dimensionless).
+    axis : str
+        The further parameter the table spans besides s: '' (none: the
+        incompressible half-space), 'thickness' (h/R of a layer on a rigid
+        base) or 'poisson' (the gel's Poisson's ratio).
+    axis_values : ndarray
+        Its values, ascending (h/R or nu, dimensionless; empty for '').
     marches, holdout : tuple of March
         The finished marches of the table and the held-out ones (those the
         interpolant never sees; they test it).
@@ -166,7 +182,12 @@ class Table:
         if not self.path.is_file():
             raise ValueError(f"table {self.path} does not exist")
         self.provenance = provenance(self.path)  # a ValueError if not a sweep file
-        require_s_only(self.path, self.provenance)
+        params = table_parameters(self.provenance)
+        extra = [p for p in params if p != "s"]
+        if len(extra) > 1 or any(p not in AXIS_DEFAULTS for p in extra):
+            raise ValueError(f"{self.path} is a sweep over ({', '.join(params)}); the query reads "
+                             "tables over s and at most one of thickness and poisson")
+        self.axis = extra[0] if extra else ""
         self._interp: Interpolant | None = None
         self._marches: dict[str, tuple[March, ...]] = {}
 
@@ -184,12 +205,13 @@ class Table:
         if group not in self._marches:
             names = ("W_over_muR", "d_over_R", "a_over_R", "phi")
             out = []
-            for m in stored_marches(self.path, (group,), names, attrs=True):
+            for m in stored_marches(self.path, (group,), names, attrs=True, axes=True):
                 attrs = m["attrs"]
                 out.append(March(s=m["s"], W_over_muR=m["W_over_muR"], d_over_R=m["d_over_R"],
                                  a_over_R=m["a_over_R"], phi=np.degrees(m["phi"]),
                                  status=str(attrs.get("status", "")),
-                                 failure=str(attrs.get("failure", "")), attrs=attrs))
+                                 failure=str(attrs.get("failure", "")), attrs=attrs,
+                                 thickness=m["thickness"], poisson=m["poisson"]))
             self._marches[group] = tuple(out)
         return self._marches[group]
 
@@ -205,19 +227,54 @@ class Table:
     def s(self) -> np.ndarray:
         return np.unique([m.s for m in self.marches])
 
-    def query(self, W, sigma, R, *, mu=None, E=None, extrapolate: bool = False,
+    @property
+    def axis_values(self) -> np.ndarray:
+        if not self.axis:
+            return np.array([])
+        return np.unique([getattr(m, self.axis) for m in self.marches])
+
+    def axis_of(self, R, thickness=None, poisson=None):
+        """The further parameter's value per query (h/R or nu) from the
+        inputs, or None for a table over s alone; a ValueError where a
+        layer's thickness or Poisson's ratio is given to a table that does
+        not span it, or missing for one that does."""
+        given = {"thickness": thickness, "poisson": poisson}
+        for name, value in given.items():
+            if value is not None and name != self.axis:
+                have = (f"over s and {AXIS_LABEL[self.axis]}" if self.axis
+                        else "the incompressible half-space's")
+                raise ValueError(f"{self.path} is {have} table: it has no {name} "
+                                 f"(a table over {name}: contactst sweep --preset {name})")
+        if not self.axis:
+            return None
+        if given[self.axis] is None:
+            raise ValueError(f"{self.path} is a table over s and {AXIS_LABEL[self.axis]}: "
+                             f"give the gel's {_AXIS_WORDS[self.axis]}")
+        if self.axis == "thickness":
+            return np.asarray(thickness, float) / np.asarray(R, float)
+        return np.asarray(poisson, float)
+
+    def query(self, W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
+              extrapolate: bool = False,
               outside: Literal["raise", "mask"] = "raise") -> QueryResult:
         """d and a from this table; the arguments are those of `query`."""
-        values = checked_inputs(W, sigma, R, mu, E)
+        values = checked_inputs(W, sigma, R, mu, E, thickness=thickness, poisson=poisson)
         if outside not in OUTSIDE_CHOICES:
             raise ValueError(f"outside must be 'raise' or 'mask', got {outside!r}")
+        t = self.axis_of(values["R"], thickness=values.get("thickness"),
+                         poisson=values.get("poisson"))
         res = answer(values["W"], values["sigma"], values["mu"], values["R"], self.interpolant,
-                     extrapolate=extrapolate)
+                     extrapolate=extrapolate, t=t)
         return _result(res, values, self.path, outside)
 
 
-def query(W, sigma, R, *, mu=None, E=None, table: Table | str | Path | None = None,
-          extrapolate: bool = False, outside: Literal["raise", "mask"] = "raise") -> QueryResult:
+_AXIS_WORDS = {"thickness": "layer thickness h (m: --thickness, or thickness= in Python)",
+               "poisson": "Poisson's ratio nu (--poisson, or poisson= in Python)"}
+
+
+def query(W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
+          table: Table | str | Path | None = None, extrapolate: bool = False,
+          outside: Literal["raise", "mask"] = "raise") -> QueryResult:
     """Depth d and contact radius a of a rigid sphere adhering to a soft,
     incompressible gel with surface tension, from the FE table.
 
@@ -230,10 +287,18 @@ def query(W, sigma, R, *, mu=None, E=None, table: Table | str | Path | None = No
     R : float or array_like
         Sphere radius, m, > 0.
     mu, E : float or array_like
-        Shear modulus or Young's modulus of the gel, Pa, > 0 (E = 3 mu);
-        exactly one of them.
+        Shear modulus or Young's modulus of the gel, Pa, > 0 (E = 2 mu
+        (1 + nu): 3 mu for the incompressible gel); exactly one of them.
+    thickness : float or array_like, optional
+        Thickness h of the gel layer on its rigid base, m, for a table over
+        h/R (`contactst sweep --preset thickness`); the table's h/R range
+        applies.
+    poisson : float or array_like, optional
+        The gel's Poisson's ratio nu, for a table over nu (`contactst sweep
+        --preset poisson`); also turns E into mu.
     table : Table, str or Path, optional
-        The sweep file to read (default: the shipped table).
+        The sweep file to read (default: the shipped table: the
+        incompressible half-space).
     extrapolate : bool
         Outside the table, answer with eqs (12)-(13) (Style et al.'s
         approximation, exact in the JKR and the liquid limits) and flag
@@ -290,7 +355,8 @@ def query(W, sigma, R, *, mu=None, E=None, table: Table | str | Path | None = No
     """
     if not isinstance(table, Table):
         table = _open(table)
-    return table.query(W, sigma, R, mu=mu, E=E, extrapolate=extrapolate, outside=outside)
+    return table.query(W, sigma, R, mu=mu, E=E, thickness=thickness, poisson=poisson,
+                       extrapolate=extrapolate, outside=outside)
 
 
 _OPEN: dict = {}
@@ -311,13 +377,14 @@ def _open(path) -> Table:
     return _OPEN[key]
 
 
-def checked_inputs(W, sigma, R, mu, E) -> dict:
-    """The inputs as float arrays, mu from E; a ValueError naming any that is
-    missing or out of its range."""
+def checked_inputs(W, sigma, R, mu, E, thickness=None, poisson=None) -> dict:
+    """The inputs as float arrays, mu from E (through nu where given, else
+    E = 3 mu); a ValueError naming any that is missing or out of its range."""
     if (mu is None) == (E is None):
         raise ValueError("give the gel's shear modulus mu or its Young's modulus E (Pa), "
                          + ("not both" if mu is not None else "one of them"))
     raw = {"W": W, "sigma": sigma, "R": R} | ({"mu": mu} if mu is not None else {"E": E})
+    raw |= {k: v for k, v in (("thickness", thickness), ("poisson", poisson)) if v is not None}
     out = {}
     for field, value in raw.items():
         try:
@@ -329,7 +396,7 @@ def checked_inputs(W, sigma, R, mu, E) -> dict:
             raise ValueError(check_value(field, float(arr[bad].flat[0])))
         out[field] = arr
     if "E" in out:
-        out["mu"] = out.pop("E") / 3.0
+        out["mu"] = out.pop("E") / (2.0 * (1.0 + out.get("poisson", 0.5)))
     return out
 
 
@@ -358,7 +425,9 @@ def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
                   W_over_sigma=res["W_over_sigma"], surface_share=res["surface_share"],
                   regime=regime, extrapolated=extrapolated, valid=valid, reason=reason)
     shape = errors.shape
-    inputs = {k: np.broadcast_to(values[k], shape) for k in ("W", "sigma", "mu", "R")}
+    keys = ("W", "sigma", "mu", "R", "thickness", "poisson")
+    defaults = {"thickness": np.inf, "poisson": 0.5}
+    inputs = {k: np.broadcast_to(values.get(k, defaults.get(k)), shape) for k in keys}
     fields = {k: np.asarray(v).reshape(shape) for k, v in fields.items()}
     fields["surface_share"] = np.where(valid, fields["surface_share"], np.nan)
     if shape == ():

@@ -34,7 +34,7 @@ from . import interpolant
 from .interpolant import GRID_U, GRID_V, KAPPA, Grid, Interpolant, build_grid
 from .table import fingerprint, read_marches
 
-CACHE_VERSION = f"2-{GRID_U}x{GRID_V}-kappa={KAPPA:g}"
+CACHE_VERSION = f"3-{GRID_U}x{GRID_V}-kappa={KAPPA:g}"
 GRID_SUFFIX = ".grid.npz"
 
 

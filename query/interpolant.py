@@ -37,6 +37,15 @@ used.  It is exact at the rows.  For speed the spline is evaluated once on a
 fine regular (u, v) grid, cached on disk, and queries read that grid
 bilinearly: 1e5 queries take milliseconds.
 
+A further dimension.  A table over s and a layer's thickness h/R, or over
+s and Poisson's ratio nu, is a stack of such (u, v) grids, one per value of
+the further parameter, all on one (u, v) box; a query between two values
+reads both and interpolates linearly in the coordinate t = AXIS_COORDINATE
+(R/h for a layer, so that the half-space is t = 0 and the layer's effect,
+first order in a/h for small contacts, is linear in t; nu itself for the
+gel's compressibility).  The per-march limits are interpolated linearly in
+t as well.
+
 Domain.  Each march covers u from its smallest to its largest contact; a
 query's u limits are interpolated linearly in v between the two marches
 around its s.  Outside them, or past the largest s, there is no table
@@ -57,7 +66,14 @@ S_LIMITS = 0.01  # v of the per-march limits: ln(s + S_LIMITS), one value per ma
 GRID_U, GRID_V = 480, 480  # the cached evaluation grid
 
 # Limit codes of evaluate(): where a query left the table.
-INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL = 0, 1, 2, 3, 4
+INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL, AXIS_OUTSIDE = 0, 1, 2, 3, 4, 5
+
+# The further parameters a table may span besides s, the coordinate each is
+# interpolated in (module docstring) and how it is named to users.
+AXIS_COORDINATE = {"thickness": lambda h: 1.0 / np.asarray(h, float),
+                   "poisson": lambda nu: np.asarray(nu, float)}
+AXIS_LABEL = {"thickness": "h/R", "poisson": "nu"}
+LAYER_RULE = "linear"
 
 
 def jkr_radius(W_over_muR):
@@ -76,22 +92,29 @@ def v_limits(s):
 
 @dataclass
 class Grid:
-    """What the cache holds: the corrections on a regular (u, v) grid and the
-    table's per-march limits."""
+    """What the cache holds: the corrections on a regular (u, v) grid, one
+    layer per value of the table's further parameter (one layer for a table
+    over s alone), and the table's per-march limits."""
 
     u: np.ndarray
     v: np.ndarray
-    c_d: np.ndarray          # (len(u), len(v))
+    c_d: np.ndarray          # (len(u), len(v), K)
     c_phi: np.ndarray        # ln(phi / phi_flat(d)): the contact line's polar angle
     march_s: np.ndarray      # the table's s values, ascending
-    march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
+    march_u_lo: np.ndarray   # (K, len(march_s)): ln W/(mu R) of each march's smallest contact
     march_u_hi: np.ndarray   # ... and largest
     march_a_hi: np.ndarray   # a/R of each march's largest contact
     march_a_lo: np.ndarray   # ... and smallest
     march_phi_hi: np.ndarray  # contact-line angle of each march's largest contact, deg
+    axis: np.ndarray         # the further parameter's name ('' for a table over s alone)
+    axis_values: np.ndarray  # (K,) its values, ascending (h/R, nu; NaN for s alone)
 
     def arrays(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+    @property
+    def axis_name(self) -> str:
+        return str(self.axis)
 
 
 def corrections(W_over_muR, s, d_over_R, phi_deg):
@@ -129,33 +152,60 @@ def extrapolated(d_over_R, s):
     return np.where(past, np.sin(phi), a13), np.degrees(phi)
 
 
+def table_axis(marches) -> str:
+    """The further parameter the rows span ('' if none): at most one."""
+    spans = [name for name in AXIS_COORDINATE if np.unique(getattr(marches, name)).size > 1]
+    if len(spans) > 1:
+        raise ValueError(f"a table over s and {' and '.join(spans)} at once cannot be "
+                         "interpolated: the query reads tables over s and one more parameter")
+    return spans[0] if spans else ""
+
+
 def build_grid(marches) -> Grid:
-    """Thin-plate spline of the corrections, evaluated on the cache grid."""
+    """Thin-plate spline of the corrections, evaluated on the cache grid:
+    one spline per value of the table's further parameter, on one box."""
     from scipy.interpolate import RBFInterpolator
 
-    if np.unique(marches.s).size < 2:
-        raise ValueError("a table needs marches at two s values at least to interpolate in s")
+    axis = table_axis(marches)
+    values = np.unique(getattr(marches, axis)) if axis else np.array([np.nan])
+    layers = [marches.select(getattr(marches, axis) == x) if axis else marches for x in values]
+    s_list = np.unique(marches.s)
+    for x, m in zip(values, layers):
+        if np.unique(m.s).size < 2:
+            raise ValueError("a table needs marches at two s values at least to interpolate in s")
+        if not np.array_equal(np.unique(m.s), s_list):
+            missing = ", ".join(f"{s:g}" for s in np.setdiff1d(s_list, m.s))
+            raise ValueError(f"the table has no finished march at s = {missing} for "
+                             f"{AXIS_LABEL[axis]} = {x:g}: every value needs the same s grid "
+                             "(run the sweep again to resume it)")
     u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
-    c_d, c_phi = corrections(marches.W_over_muR, marches.s, marches.d_over_R, marches.phi_deg)
-    rbf = RBFInterpolator(np.column_stack([u, v]), np.column_stack([c_d, c_phi]),
-                          kernel="thin_plate_spline", degree=1)
     gu = np.linspace(u.min(), u.max(), GRID_U)
     gv = np.linspace(v.min(), v.max(), GRID_V)
     UU, VV = np.meshgrid(gu, gv, indexing="ij")
-    vals = rbf(np.column_stack([UU.ravel(), VV.ravel()]))
-    s_list = np.unique(marches.s)
-    lo = np.array([u[marches.s == s].min() for s in s_list])
-    hi = np.array([u[marches.s == s].max() for s in s_list])
-    a_hi = np.array([marches.a_over_R[marches.s == s].max() for s in s_list])
-    a_lo = np.array([marches.a_over_R[marches.s == s].min() for s in s_list])
-    phi_hi = np.array([marches.phi_deg[marches.s == s].max() for s in s_list])
-    c_d, c_phi = (vals[:, k].reshape(UU.shape) for k in range(2))
-    return Grid(u=gu, v=gv, c_d=c_d, c_phi=c_phi, march_s=s_list, march_u_lo=lo,
-                march_u_hi=hi, march_a_hi=a_hi, march_a_lo=a_lo, march_phi_hi=phi_hi)
+    c_d, c_phi, lims = [], [], {k: [] for k in ("lo", "hi", "a_hi", "a_lo", "phi_hi")}
+    for m in layers:
+        um, vm = np.log(m.W_over_muR), v_of(m.s, m.W_over_muR)
+        rbf = RBFInterpolator(np.column_stack([um, vm]),
+                              np.column_stack(corrections(m.W_over_muR, m.s, m.d_over_R,
+                                                          m.phi_deg)),
+                              kernel="thin_plate_spline", degree=1)
+        vals = rbf(np.column_stack([UU.ravel(), VV.ravel()]))
+        c_d.append(vals[:, 0].reshape(UU.shape))
+        c_phi.append(vals[:, 1].reshape(UU.shape))
+        for key, col, f in (("lo", um, np.min), ("hi", um, np.max), ("a_hi", m.a_over_R, np.max),
+                            ("a_lo", m.a_over_R, np.min), ("phi_hi", m.phi_deg, np.max)):
+            lims[key].append([f(col[m.s == s]) for s in s_list])
+    return Grid(u=gu, v=gv, c_d=np.stack(c_d, axis=-1), c_phi=np.stack(c_phi, axis=-1),
+                march_s=s_list, march_u_lo=np.array(lims["lo"]), march_u_hi=np.array(lims["hi"]),
+                march_a_hi=np.array(lims["a_hi"]), march_a_lo=np.array(lims["a_lo"]),
+                march_phi_hi=np.array(lims["phi_hi"]), axis=np.array(axis),
+                axis_values=np.asarray(values, float))
 
 
 class Interpolant:
-    """Vectorised d/R and a/R of (W/(mu R), s) from a Grid.
+    """Vectorised d/R and a/R of (W/(mu R), s) from a Grid, and of the
+    further parameter t (h/R or nu, in the table's own terms) for a table
+    that spans one.
 
     The grid is read bilinearly (it keeps scipy out of a query's import
     time: 0.35 s of a 0.8 s shell call).  Its spacing, 0.042 in u and 0.025
@@ -163,29 +213,104 @@ class Interpolant:
     s = 20, phi = 129 deg, where the corrections bend fastest); half the
     points in v gave 2.8e-4 and 1.2e-3."""
 
-    def __init__(self, grid: Grid):
+    def __init__(self, grid: Grid, coordinate=None, rule: str = LAYER_RULE):
+        """`coordinate`: the function of the further parameter's values the
+        layers are interpolated in (default AXIS_COORDINATE of the grid's
+        axis); `rule`: 'linear' or 'cubic' between layers (layer_weights).
+        Both are hooks for comparing choices."""
+        if rule not in ("linear", "cubic"):
+            raise ValueError(f"rule must be 'linear' or 'cubic', got {rule!r}")
+        self.rule = rule
         self.grid = grid
+        g = grid
+        self.axis = g.axis_name
+        self._coordinate = coordinate or AXIS_COORDINATE.get(self.axis)
+        self._t = self._coordinate(g.axis_values) if self.axis else np.zeros(1)
+        order = np.argsort(self._t)
+        self._order = order  # layers by ascending coordinate (R/h descends with h)
+        self._t_sorted = self._t[order]
 
-    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    # --- the further parameter -------------------------------------------
+
+    @property
+    def axis_range(self) -> tuple[float, float]:
+        """The smallest and largest value of the further parameter (NaN, NaN
+        for a table over s alone)."""
+        vals = self.grid.axis_values
+        return float(vals.min()), float(vals.max())
+
+    def layer_weights(self, t, rule: str | None = None) -> np.ndarray:
+        """Weights of the layers at each t, shape t.shape + (K,), summing to
+        1: linear in the axis coordinate between the two layers around t
+        (rule 'linear'), or the natural cubic spline through all layers
+        ('cubic'); default the interpolant's own rule for the corrections.
+        t outside the table's values is clipped (evaluate flags it)."""
+        shape = np.shape(t)
+        K = self._t.size
+        if not self.axis:
+            return np.ones(shape + (1,))
+        ts = self._t_sorted
+        tc = np.clip(self._coordinate(t), ts[0], ts[-1])
+        out = np.zeros(shape + (K,))
+        if (rule or self.rule) == "cubic" and K >= 3:
+            from scipy.interpolate import CubicSpline
+
+            # the spline is linear in its data: its weights are the splines
+            # through the unit vectors
+            w = CubicSpline(ts, np.eye(K), bc_type="natural")(tc)
+            out[..., self._order] = w
+            return out
+        j = np.clip(np.searchsorted(ts, tc, side="right") - 1, 0, ts.size - 2)
+        w = (tc - ts[j]) / (ts[j + 1] - ts[j])
+        np.put_along_axis(out, self._order[j][..., None], (1 - w)[..., None], axis=-1)
+        np.put_along_axis(out, self._order[j + 1][..., None], w[..., None], axis=-1)
+        return out
+
+    def _axis_values(self, t, shape):
+        if self.axis and t is None:
+            raise ValueError(f"this table spans {AXIS_LABEL[self.axis]}: give its value")
+        return np.broadcast_to(np.asarray(np.nan if t is None else t, float), shape)
+
+    # --- reading the grid ------------------------------------------------
+
+    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray, t) -> np.ndarray:
         g = self.grid
         fu = (np.clip(u, g.u[0], g.u[-1]) - g.u[0]) / (g.u[1] - g.u[0])
         fv = (np.clip(v, g.v[0], g.v[-1]) - g.v[0]) / (g.v[1] - g.v[0])
         i = np.minimum(fu.astype(int), g.u.size - 2)
         j = np.minimum(fv.astype(int), g.v.size - 2)
         tu, tv = fu - i, fv - j
-        return ((1 - tu) * (1 - tv) * values[i, j] + tu * (1 - tv) * values[i + 1, j]
-                + (1 - tu) * tv * values[i, j + 1] + tu * tv * values[i + 1, j + 1])
+        wk = self.layer_weights(t)
+        out = 0.0
+        for k in range(values.shape[-1]):
+            if not wk[..., k].any():
+                continue
+            out = out + wk[..., k] * ((1 - tu) * (1 - tv) * values[i, j, k]
+                                      + tu * (1 - tv) * values[i + 1, j, k]
+                                      + (1 - tu) * tv * values[i, j + 1, k]
+                                      + tu * tv * values[i + 1, j + 1, k])
+        return out
 
-    def contact_angle(self, W_over_muR, s, d_over_R):
+    def _per_march(self, values: np.ndarray, s, t) -> np.ndarray:
+        """A per-march quantity (K x S) at s and t: linear in v_limits(s)
+        between marches and linear in the axis coordinate between layers."""
+        s = np.asarray(s, float)
+        t = self._axis_values(t, s.shape)
+        vq, vm = v_limits(s), v_limits(self.grid.march_s)
+        wk = self.layer_weights(t, "linear")  # a spline could overshoot a reach
+        return sum(wk[..., k] * np.interp(vq, vm, row) for k, row in enumerate(values))
+
+    def contact_angle(self, W_over_muR, s, d_over_R, t=None):
         """The contact line's polar angle on the sphere, degrees (0 at the
         sphere's bottom, 90 at its equator), at table points with depth
         d_over_R (from evaluate): the quantity that stays monotonic where
         a/R turns over past the equator."""
         X, s, d = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float),
                                       np.asarray(d_over_R, float))
+        t = self._axis_values(t, X.shape)
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v)))
+            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v, t)))
 
     @property
     def s_max(self) -> float:
@@ -195,13 +320,13 @@ class Interpolant:
     def s_min(self) -> float:
         return float(self.grid.march_s[0])
 
-    def limits(self, s):
-        """ln W/(mu R) range covered at each s (linear in v between marches)."""
+    def limits(self, s, t=None):
+        """ln W/(mu R) range covered at each s (and t): linear in v between
+        marches, linear in the axis coordinate between layers."""
         g = self.grid
-        vq, vm = v_limits(s), v_limits(g.march_s)
-        return np.interp(vq, vm, g.march_u_lo), np.interp(vq, vm, g.march_u_hi)
+        return self._per_march(g.march_u_lo, s, t), self._per_march(g.march_u_hi, s, t)
 
-    def phi_limit(self, s):
+    def phi_limit(self, s, t=None):
         """The largest contact-line angle (deg) the table answers at each s:
         each march's own reach, linear in v between marches, as the W limits
         (`limits`).  Why a limit in phi besides the one in W: where growth
@@ -212,56 +337,76 @@ class Interpolant:
         held-out marches between table marches of different reach (s = 0.5,
         4, 15, 70) check the interpolated limit: their contacts inside it
         are answered within 1.3%."""
-        g = self.grid
-        return np.interp(v_limits(s), v_limits(g.march_s), g.march_phi_hi)
+        return self._per_march(self.grid.march_phi_hi, s, t)
 
-    def _corrections(self, u, s):
-        """(eq (12)'s d, c_d, c_phi) read off the grid at u = ln W/(mu R), s."""
+    def nearest_march(self, s: float, t: float | None = None) -> dict:
+        """The table march nearest to (s, t), for messages: its s, the
+        further parameter's value, a/R of its smallest and largest contact
+        and its largest contact-line angle (deg)."""
+        g = self.grid
+        j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
+        k = 0
+        if self.axis and t is not None:
+            k = int(np.argmin(np.abs(self._t - self._coordinate(t))))
+        return {"s": float(g.march_s[j]), "value": float(g.axis_values[k]),
+                "a_lo": float(g.march_a_lo[k, j]), "a_hi": float(g.march_a_hi[k, j]),
+                "phi_hi": float(g.march_phi_hi[k, j])}
+
+    def _corrections(self, u, s, t):
+        """(eq (12)'s d, c_d, c_phi) read off the grid at u = ln W/(mu R), s, t."""
         X = np.exp(u)
         v = v_of(s, X)
-        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v), \
-            self._bilinear(self.grid.c_phi, u, v)
+        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v, t), \
+            self._bilinear(self.grid.c_phi, u, v, t)
 
-    def _phi_deg(self, u, s):
-        """The interpolated contact-line angle (deg) at u = ln W/(mu R), s."""
-        d12, c_d, c_phi = self._corrections(u, s)
+    def _phi_deg(self, u, s, t):
+        """The interpolated contact-line angle (deg) at u = ln W/(mu R), s, t."""
+        d12, c_d, c_phi = self._corrections(u, s, t)
         return np.degrees(contact_line_angle(d12 * np.exp(c_d), c_phi))
 
-    def evaluate(self, W_over_muR, s, extrapolate: bool = False):
-        """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0.
+    def evaluate(self, W_over_muR, s, t=None, extrapolate: bool = False):
+        """(d/R, a/R, code, nearest) for arrays of W/(mu R) > 0 and s >= 0
+        (and t, the further parameter's value, for a table that spans one).
 
         code: INSIDE, or the limit crossed (BELOW_SMALLEST, BEYOND_LARGEST
-        contact; S_TOO_LARGE, S_TOO_SMALL: a table without s = 0).  nearest:
-        the nearest valid W/(mu R) (or s for the s limits).  Outside the table, d and a are NaN unless
-        `extrapolate`, which gives eq (12)'s d there and `extrapolated` a
-        (exact in the JKR and the liquid limits).  Inside, a/R = sin phi of the
+        contact; S_TOO_LARGE, S_TOO_SMALL: a table without s = 0;
+        AXIS_OUTSIDE: t outside the table's values).  nearest: the nearest
+        valid W/(mu R) (or s, or t, for those limits).  Outside the table,
+        d and a are NaN unless `extrapolate`, which gives eq (12)'s d there
+        and `extrapolated` a (exact in the JKR and the liquid limits; for the
+        half-space: no layer, incompressible).  Inside, a/R = sin phi of the
         interpolated contact-line angle.  Past the contact-line angle the
         bracketing marches reached (phi_limit) is BEYOND_LARGEST too."""
         X, s = np.broadcast_arrays(np.asarray(W_over_muR, float), np.asarray(s, float))
+        t = self._axis_values(t, X.shape)
         u = np.log(X)
-        lo, hi = self.limits(s)
+        lo, hi = self.limits(s, t)
         tol = 1e-9  # table rows themselves are inside
         code = np.full(X.shape, INSIDE)
         code[u < lo - tol] = BELOW_SMALLEST
         code[u > hi + tol] = BEYOND_LARGEST
         code[s > self.s_max * (1 + 1e-12)] = S_TOO_LARGE
         code[s < self.s_min * (1 - 1e-12)] = S_TOO_SMALL
+        t_lo, t_hi = self.axis_range
+        if self.axis:
+            code[(t < t_lo * (1 - 1e-12)) | (t > t_hi * (1 + 1e-12))] = AXIS_OUTSIDE
         nearest = np.select([code == BELOW_SMALLEST, code == BEYOND_LARGEST, code == S_TOO_LARGE,
-                             code == S_TOO_SMALL], [np.exp(lo), np.exp(hi), self.s_max, self.s_min],
-                            np.nan)
-        d12, c_d, c_phi = self._corrections(u, s)
+                             code == S_TOO_SMALL, code == AXIS_OUTSIDE],
+                            [np.exp(lo), np.exp(hi), self.s_max, self.s_min,
+                             np.clip(t, t_lo, t_hi)], np.nan)
+        d12, c_d, c_phi = self._corrections(u, s, t)
         # Past the contact-line angle the bracketing marches reached (1e-3:
         # the grid's own error in phi at the table's rows is 3.6e-4)
-        lim = self.phi_limit(s)
+        lim = self.phi_limit(s, t)
         over = (code == INSIDE) & (np.degrees(contact_line_angle(d12 * np.exp(c_d), c_phi))
                                    > lim * (1 + 1e-3))
         if over.any():
             # the W where phi reaches the limit: bisection in u (phi grows with W)
-            sc, lim_o = s[over], lim[over]
+            sc, tc, lim_o = s[over], t[over], lim[over]
             a_, b_ = lo[over], u[over]
             for _ in range(50):
                 mid = 0.5 * (a_ + b_)
-                up = self._phi_deg(mid, sc) > lim_o
+                up = self._phi_deg(mid, sc, tc) > lim_o
                 b_, a_ = np.where(up, mid, b_), np.where(up, a_, mid)
             code[over] = BEYOND_LARGEST
             nearest[over] = np.exp(a_)

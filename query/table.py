@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 SHIPPED_TABLE = "contactst-table.h5"
+# A march's further parameters where its group does not record them: the
+# incompressible half-space.
+AXIS_DEFAULTS = {"thickness": math.inf, "poisson": 0.5}
 
 
 @dataclass(frozen=True)
@@ -21,6 +25,13 @@ class Marches:
     d_over_R: np.ndarray
     a_over_R: np.ndarray
     phi_deg: np.ndarray
+    thickness: np.ndarray = field(default=None)  # h/R of the march's layer (inf: half-space)
+    poisson: np.ndarray = field(default=None)    # the gel's Poisson's ratio
+
+    def __post_init__(self):
+        for name, default in AXIS_DEFAULTS.items():
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.full(self.s.shape, default))
 
     def __len__(self) -> int:
         return self.s.size
@@ -57,14 +68,20 @@ def _open_sweep(path: Path):
     return f
 
 
-def require_s_only(path: Path, attrs) -> None:
+def table_parameters(attrs) -> list[str]:
+    """The dimensions of a sweep file from its root attributes: ['s'], or
+    ['s', 'thickness'], ['s', 'poisson'], ..."""
+    return [_attr(p) for p in attrs.get("parameters", ["s"])]
+
+
+def require_s_only(path: Path, attrs, what: str = "this reader") -> None:
     """A ValueError for a sweep over more than s (layers, Poisson's ratio),
-    from the file's root attributes: the queries interpolate in s alone, on
-    the incompressible half-space."""
-    params = [_attr(p) for p in attrs.get("parameters", ["s"])]
+    from the file's root attributes, where `what` reads tables over s alone
+    (the incompressible half-space)."""
+    params = table_parameters(attrs)
     if list(params) != ["s"]:
-        raise ValueError(f"{path} is a sweep over ({', '.join(params)}); the query and the "
-                         "fit read tables over s alone (the incompressible half-space)")
+        raise ValueError(f"{path} is a sweep over ({', '.join(params)}); {what} reads tables "
+                         "over s alone (the incompressible half-space)")
 
 
 def _attr(value):
@@ -85,18 +102,22 @@ def provenance(path: Path) -> dict:
         return {k: _attr(v) for k, v in f.attrs.items()}
 
 
-def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = False) -> list[dict]:
+def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = False,
+                   axes: bool = False) -> list[dict]:
     """Every finished march (one with G) of the sweep file's `groups`, in
     grid order, as a dict of its datasets (all, or only `names`) plus its
     's' and 'group' (and, with `attrs`, its group's attributes under
-    'attrs').  A ValueError if the file is not a readable contactst sweep
+    'attrs').  A file over more than s is read only with `axes`, which adds
+    each march's 'thickness' and 'poisson' (AXIS_DEFAULTS where the file
+    does not span them).  A ValueError if the file is not a readable contactst sweep
     file.  The one reader of march groups; h5py is imported here, not at
     the top, so that a query starts fast."""
     import h5py
 
     out = []
     with _open_sweep(path) as f:
-        require_s_only(path, f.attrs)
+        if not axes:
+            require_s_only(path, f.attrs, "this reader")
         for group in groups:
             # groups in grid order: their names start with the grid index (as
             # sweep.grid.label_index reads them; not imported, because
@@ -107,6 +128,9 @@ def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = Fa
                     continue  # a failed march: no rows
                 keys = [k for k in g if isinstance(g[k], h5py.Dataset)] if names is None else names
                 m = {k: g[k][()] for k in keys} | {"s": float(g.attrs["s"]), "group": group}
+                if axes:
+                    m |= {name: float(g.attrs.get(name, default))
+                          for name, default in AXIS_DEFAULTS.items()}
                 if attrs:
                     m["attrs"] = {k: _attr(v) for k, v in g.attrs.items()}
                 out.append(m)
@@ -115,9 +139,12 @@ def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = Fa
 
 def read_marches(path: Path, group: str = "marches") -> Marches:
     """The rows of every march in `group` ('marches': the table; 'holdout':
-    the held-out marches) with a finite W, in grid order."""
-    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg")}
-    for m in stored_marches(path, (group,), ("W_over_muR", "d_over_R", "a_over_R", "phi")):
+    the held-out marches) with a finite W, in grid order, with each row's
+    layer thickness h/R and Poisson's ratio."""
+    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg",
+                            *AXIS_DEFAULTS)}
+    for m in stored_marches(path, (group,), ("W_over_muR", "d_over_R", "a_over_R", "phi"),
+                            axes=True):
         W, d, a = m["W_over_muR"], m["d_over_R"], m["a_over_R"]
         # a row is usable only with all three finite and positive: one NaN
         # would spoil the whole spline
@@ -127,6 +154,8 @@ def read_marches(path: Path, group: str = "marches") -> Marches:
         cols["d_over_R"].append(d[ok])
         cols["a_over_R"].append(a[ok])
         cols["phi_deg"].append(np.degrees(m["phi"][ok]))
+        for name in AXIS_DEFAULTS:
+            cols[name].append(np.full(int(ok.sum()), m[name]))
     if not cols["s"] or not sum(c.size for c in cols["s"]):
         raise ValueError(f"{path} has no finished marches in /{group}")
     return Marches(**{k: np.concatenate(v) for k, v in cols.items()})

@@ -1,8 +1,11 @@
-"""A sweep file's triads as CSV, for readers without HDF5."""
+"""A sweep file's triads as CSV, for readers without HDF5, and as a small
+HDF5 copy without the surface profiles and load curves, to ship or mail."""
 
 from __future__ import annotations
 
 import csv
+import hashlib
+import os
 from pathlib import Path
 
 import h5py
@@ -46,3 +49,63 @@ def export_csv(table: Path, out) -> int:
                 w.writerow(point + [repr(float(cols[k][i])) for k in COLUMNS[1:]])
                 n += 1
     return n
+
+
+# The root attribute that marks a triads-only copy (the sweep will not resume
+# it): the source file's content hash.
+COPY_OF = "triads_only_of"
+
+
+def export_triads_h5(table: Path, out: Path) -> int:
+    """Write a copy of the sweep file `table` to `out` that keeps every
+    attribute, /grid, /triads and, of every march (table and held-out), its
+    attributes and its per-contact-size datasets (phi, a, d, W, Gamma, G,
+    ...), but not the surface profiles or the load curves (two-dimensional
+    datasets): what the query and the fit read, at about a twentieth of the
+    size.  The copy records its source's content hash (root attribute
+    triads_only_of) and the sweep refuses to resume it.  Written to a
+    temporary file and renamed, so `out` is never half written.  Returns the
+    number of march groups copied."""
+    table, out = Path(table), Path(out)
+    try:
+        src = h5py.File(table, "r")
+    except OSError:
+        raise ValueError(f"{table} is not a readable HDF5 file") from None
+    if out.resolve() == table.resolve():
+        src.close()
+        raise ValueError("the copy must not overwrite its source")
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    n = 0
+    try:
+        with src, h5py.File(tmp, "w") as dst:
+            if src.attrs.get("format") != "contactst-sweep":
+                raise ValueError(f"{table} is not a contactst sweep file")
+            for k, v in src.attrs.items():
+                dst.attrs[k] = v
+            dst.attrs[COPY_OF] = _content_hash(table)
+            for name in ("grid", "triads"):
+                if name in src:
+                    src.copy(src[name], dst, name=name)
+            for role in ("marches", "holdout"):
+                group = dst.create_group(role)
+                for label, g in src.get(role, {}).items():
+                    h = group.create_group(label)
+                    for k, v in g.attrs.items():
+                        h.attrs[k] = v
+                    for k, ds in g.items():
+                        if isinstance(ds, h5py.Dataset) and ds.ndim <= 1:
+                            h.create_dataset(k, data=ds[()])
+                    n += 1
+        os.replace(tmp, out)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return n
+
+
+def _content_hash(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()[:20]

@@ -244,9 +244,10 @@ LOAD_A_MAX = 0.5
 LOAD_TENSION = 8
 LOAD_RECORD_EVERY = 2
 # The tables over a second dimension: s x h/R (layers on a rigid base) and
-# s x nu (compressible gels), on the converged mesh to the equator.
-AXIS_S = (0.0, 0.1, 1.0, 10.0, 100.0)
-AXIS_HOLDOUT_S = (0.3, 3.0, 30.0)
+# s x nu (compressible gels), on the converged mesh to the equator, over the
+# published s grid (the query interpolates in s as on the half-space).
+AXIS_S = PUBLISHED_S
+AXIS_HOLDOUT_S = PUBLISHED_HOLDOUT_S
 THICKNESS_VALUES = (1.0, 2.0, 5.0, 20.0, 100.0)
 HOLDOUT_THICKNESS = (1.5, 10.0)
 POISSON_VALUES = (0.3, 0.4, 0.45, 0.5)

@@ -283,6 +283,10 @@ def _inspect(path: Path) -> tuple[dict, set[str]]:
         if f.attrs.get("format") != FORMAT or "sweep_spec" not in f.attrs:
             raise StoreError(f"{path} is an HDF5 file but not a contactst sweep file; "
                              "refusing to touch it")
+        if "triads_only_of" in f.attrs:
+            raise StoreError(f"{path} is a triads-only copy of a sweep file (contactst export "
+                             "--hdf5): it has no profiles or load curves, so it is not resumed; "
+                             "run the sweep on a new file, or on the full one it was made from")
         try:
             version = int(f.attrs.get("format_version", -1))
             # Read back through SweepSpec, so an option added to the solver

@@ -485,6 +485,9 @@ def test_shipped_grid_file_is_current_and_read_without_building(table, interp, m
         # to round-off of the array's scale: the build's last digits follow
         # the numpy/scipy release (8e-13 of entries of order 1 seen between two)
         ref = np.asarray(getattr(shipped, k))
+        if ref.dtype.kind in "US":  # the further parameter's name
+            assert str(getattr(interp.grid, k)) == str(ref), k
+            continue
         scale = np.max(np.abs(ref[np.isfinite(ref)])) if np.isfinite(ref).any() else 0.0
         np.testing.assert_allclose(getattr(interp.grid, k), ref, rtol=1e-12,
                                    atol=1e-10 * scale, err_msg=k)

@@ -24,7 +24,7 @@ def tiny(**axes) -> SweepSpec:
 def test_points_are_every_combination():
     spec = with_overrides(preset("thickness"))
     assert spec.parameters == ("s", "thickness")
-    assert len(spec.points()) == 25 and len(spec.holdout_points()) == 3 * 2
+    assert len(spec.points()) == 13 * 5 and len(spec.holdout_points()) == 7 * 2
     assert spec.points()[:2] == [{"s": 0.0, "thickness": 1.0}, {"s": 0.0, "thickness": 2.0}]
     assert {p["thickness"] for p in spec.holdout_points()} == {1.5, 10.0}
     assert preset("poisson").parameters == ("s", "poisson")
@@ -84,6 +84,47 @@ def test_csv_export_names_the_dimensions(layered):
     assert {r[1] for r in rows[1:]} == {"0.5", "inf"}
 
 
-def test_the_query_refuses_a_table_over_more_than_s(layered):
+def test_the_query_reads_a_table_over_layers(layered, tmp_path, monkeypatch):
+    """The layered table answers at its own rows (the interpolant's nodes,
+    each layer's spline exact there) for the layer's h = (h/R) R, and only
+    with a thickness; a reader of tables over s alone refuses it by name."""
+    from contactst._query.table import read_marches, stored_marches
+
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path))
+    table = contactst.Table(layered)
+    assert table.axis == "thickness"
+    np.testing.assert_array_equal(table.axis_values, [0.5, np.inf])
+    rows = read_marches(layered)
+    mu, R = 1e3, 1e-5
+    for h_over_R in (0.5, np.inf):
+        m = rows.select((rows.thickness == h_over_R) & (rows.s == 1.0))
+        res = table.query(W=m.W_over_muR * mu * R, sigma=1.0 * mu * R, mu=mu, R=R,
+                          thickness=h_over_R * R)
+        np.testing.assert_allclose(res.d_over_R, m.d_over_R, rtol=1e-3)
+        np.testing.assert_allclose(res.a_over_R, m.a_over_R, rtol=1e-3)
+    with pytest.raises(ValueError, match="layer thickness"):
+        table.query(W=1e-3, sigma=1e-2, mu=mu, R=R)
+    with pytest.raises(ValueError, match="no poisson"):
+        table.query(W=1e-3, sigma=1e-2, mu=mu, R=R, thickness=R, poisson=0.4)
     with pytest.raises(ValueError, match="s alone"):
-        contactst.Table(layered)
+        stored_marches(layered)
+
+
+def test_the_triads_only_copy_answers_as_the_file_and_is_not_resumed(layered, tmp_path,
+                                                                     monkeypatch):
+    from contactst._sweep.export import export_triads_h5
+    from contactst._sweep.store import StoreError
+
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path))
+    copy = tmp_path / "copy.h5"
+    assert export_triads_h5(layered, copy) == 4
+    assert copy.stat().st_size < layered.stat().st_size / 2
+    with h5py.File(copy, "r") as f:
+        assert "profiles_r" not in f["marches"][sorted(f["marches"])[0]]
+    q = dict(W=np.geomspace(3e-4, 1e-3, 5) * 1e-2, sigma=1e-2, mu=1e3, R=1e-5, thickness=5e-6,
+             outside="mask")
+    a, b = contactst.Table(layered).query(**q), contactst.Table(copy).query(**q)
+    assert a.valid.sum() >= 3
+    np.testing.assert_array_equal(a.d, b.d)
+    with pytest.raises(StoreError, match="triads-only"):
+        run_sweep(tiny(thickness_values=(0.5, math.inf)), copy, jobs=1)
