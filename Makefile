@@ -2,6 +2,7 @@
 #   make test      fast tests            make slow     verification marches (tens of minutes)
 #   make table     the shipped table (a full sweep, minutes; only on request)
 #   make load-table  the shipped table under load (a full sweep; only on request)
+#   make axis-tables the shipped tables over h/R and nu (two full sweeps; only on request)
 #   make figures   the paper's figures from the shipped table (seconds; never remakes it)
 #   make query-grid  the query's grid file beside the table, from the table as it is
 #   make bench     march benchmark       make bench-sweep / bench-query
@@ -17,9 +18,16 @@ TABLE_GRID := data/contactst-table.grid.npz
 TABLE_WORK := data/.contactst-table.work.h5
 LOAD_TABLE := data/contactst-load-table.h5
 LOAD_TABLE_WORK := data/.contactst-load-table.work.h5
+# The tables over a layer's thickness and over Poisson's ratio ship as
+# triads-only copies (contactst export --hdf5) of their sweeps, which stay
+# in the side files (resumable; about 30 MB each, with the surface profiles).
+THICKNESS_TABLE := data/contactst-thickness-table.h5
+THICKNESS_WORK := data/.contactst-thickness-table.work.h5
+POISSON_TABLE := data/contactst-poisson-table.h5
+POISSON_WORK := data/.contactst-poisson-table.work.h5
 
 .PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check bench-pull-off load-table \
-	bench-load-table bench-fit-curve \
+	bench-load-table bench-fit-curve axis-tables bench-query-axes \
 	query-grid figures docs
 
 install:
@@ -90,6 +98,25 @@ load-table:
 	OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset load -o $(LOAD_TABLE_WORK) --jobs $(JOBS); \
 	rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
 	mv $(LOAD_TABLE_WORK) $(LOAD_TABLE) && echo "make load-table: $$(( $$(date +%s) - t0 )) s wall"
+
+# The tables over h/R and nu, made as the table is (only when asked for):
+# each sweep runs in its resumable side file, and its triads-only copy
+# replaces the shipped table when the sweep has run to the end (exit status
+# 1, some march stopped early and recorded why, still makes a table).
+axis-tables:
+	@for axis in thickness poisson; do \
+	  work=data/.contactst-$$axis-table.work.h5; out=data/contactst-$$axis-table.h5; \
+	  t0=$$(date +%s); \
+	  OMP_NUM_THREADS=1 $(CONTACTST) sweep --preset $$axis -o $$work --jobs $(JOBS); \
+	  rc=$$?; if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi; \
+	  echo "make axis-tables: $$axis sweep $$(( $$(date +%s) - t0 )) s wall"; \
+	  $(CONTACTST) export $$work --hdf5 -o $$out || exit $$?; \
+	done
+
+# Held-out errors of the query over h/R and nu, and the fit's bias where a
+# film or compressibility is ignored (benchmarks/query-axes-result.json).
+bench-query-axes:
+	$(PYTHON) benchmarks/query_axes.py --thickness $(THICKNESS_TABLE) --poisson $(POISSON_TABLE)
 
 # The query's interpolation grid of the table as it is (seconds): the first
 # query after an install reads it instead of building it.  Byte for byte the

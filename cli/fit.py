@@ -45,7 +45,8 @@ def fit(
     shared: Annotated[bool, typer.Option(
         "--shared", help="One W and one sigma for all gels (default: each gel its own).")] = False,
     table: Annotated[Optional[Path], typer.Option(
-        "--table", help="Sweep file (default: the shipped table).")] = None,
+        "--table", help="Sweep file (default: the shipped table of the half-space; with "
+                        "--thickness or --poisson, the shipped table over h/R or nu).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="One JSON object on stdout.")] = False,
     plot: Annotated[Optional[Path], typer.Option(
         "--plot", help="Write d and a against R (log axes: data, fit, JKR) to this PNG "
@@ -81,6 +82,10 @@ def fit(
             raise ValueError(f"--level must be between 0 and 1, got {level}")
         beads = load_beads(data, E=E, mu=mu, units=units.value, thickness=thickness,
                            poisson=poisson)
+        if table is None:
+            from contactst._query.table import default_table
+
+            table = default_table(thickness, poisson)
         tab = Table(table)
     except ValueError as err:
         _fail(err, 2)

@@ -49,8 +49,9 @@ def query(
     thickness: Annotated[Optional[float], layer_thickness_option()] = None,
     poisson: Annotated[Optional[float], poisson_option()] = None,
     table: Annotated[Optional[Path], typer.Option(
-        "--table", help="Sweep file to query (default: the shipped table, the incompressible "
-                        "half-space).")] = None,
+        "--table", help="Sweep file to query (default: the shipped table of the "
+                        "incompressible half-space; with --thickness or --poisson, the "
+                        "shipped table over h/R or nu).")] = None,
     batch: Annotated[Optional[str], typer.Option(
         "--batch", help="CSV file with a header naming W, sigma, mu or E, R (SI), and h or "
                         "nu for a table over them; '-' reads stdin. One output row per input "
@@ -105,6 +106,11 @@ def query(
             header, rows, inputs, errors = _read_batch(batch)
         else:
             _check_single(W, sigma, mu, E, R)
+        if table is None:
+            from contactst._query.table import default_table
+
+            table = (default_table(*_batch_axes(header)) if batch is not None
+                     else default_table(thickness, poisson))
         tab = Table(table)
         if batch is None:
             res = tab.query(W, sigma, R, mu=mu, E=E, thickness=thickness, poisson=poisson,
@@ -268,6 +274,13 @@ def _read_batch(source: str):
         nu = values.get("poisson", 0.5)
         values["mu"] = values.pop("E") / (2.0 * (1.0 + np.where(np.isfinite(nu), nu, 0.5)))
     return header, rows, values, errors
+
+
+def _batch_axes(header: list[str]):
+    """(thickness, poisson) markers of a batch file's further columns: the
+    shipped table to read when no --table is given."""
+    names = _map_header(header)
+    return ("h" if "thickness" in names else None, "nu" if "poisson" in names else None)
 
 
 def _map_header(header: list[str]) -> dict:

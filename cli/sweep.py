@@ -21,8 +21,9 @@ def sweep(
                          "~10 s on 2 cores), 'published' (the shipped table's grid, "
                          "converged mesh), 'load' (the shipped table under load: the "
                          "published s grid grown under load with tension samples, to "
-                         "a/R = 0.5), 'thickness' (5 s x 5 h/R from 1 to 100, layers on a "
-                         "rigid base) or 'poisson' (5 s x nu = 0.3, 0.4, 0.45, 0.5).")
+                         "a/R = 0.5), 'thickness' (the published s x 5 h/R from 1 to 100, "
+                         "layers on a rigid base) or 'poisson' (the published s x nu = 0.3, "
+                         "0.4, 0.45, 0.5).")
     ] = Preset.published,
     s_values: Annotated[Optional[list[str]], typer.Option(
         "--s", "-s", help="s = sigma/(mu R) values instead of the preset's: numbers, comma "

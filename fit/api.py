@@ -69,7 +69,9 @@ def fit(beads, *, E=None, mu=None, units: str = "m", thickness=None, poisson=Non
     shared : bool
         One W and one sigma for the beads of every gel.
     table : Table, str or Path, optional
-        The sweep file whose FE surface is fitted (default: the shipped table).
+        The sweep file whose FE surface is fitted (default: the shipped
+        table of the half-space; with `thickness` or `poisson`, the shipped
+        table over h/R or nu).
     level : float
         Confidence level of the intervals (0 to 1).
     bootstrap : int
@@ -130,6 +132,10 @@ def fit(beads, *, E=None, mu=None, units: str = "m", thickness=None, poisson=Non
     elif len(gels) > 1 and not shared:
         raise ValueError(f"the beads belong to {len(gels)} gels ({', '.join(map(repr, gels))}): "
                          "fit one with gel=..., or all with one W and sigma with shared=True")
+    if table is None:
+        from contactst._query.table import default_table
+
+        table = default_table(thickness, poisson)
     tab = table if isinstance(table, Table) else Table(table)
     surface = Surface(tab.interpolant, source=str(tab.path))
     surface.axis_of(b)  # a ValueError now if the beads' gel and the table do not match

@@ -20,7 +20,8 @@ import numpy as np
 from .answer import FIELD_NAMES, answer, check_column, check_value
 from .cache import load_interpolant
 from .interpolant import AXIS_LABEL, INSIDE, Interpolant
-from .table import AXIS_DEFAULTS, provenance, shipped_table, stored_marches, table_parameters
+from .table import (AXIS_DEFAULTS, default_table, provenance, shipped_table, stored_marches,
+                    table_parameters)
 
 EXTRAPOLATED = "eqs (12)-(13)"  # Style et al.'s approximation, outside the table
 OUTSIDE_CHOICES = ("raise", "mask")
@@ -297,8 +298,9 @@ def query(W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
         The gel's Poisson's ratio nu, for a table over nu (`contactst sweep
         --preset poisson`); also turns E into mu.
     table : Table, str or Path, optional
-        The sweep file to read (default: the shipped table: the
-        incompressible half-space).
+        The sweep file to read (default: the shipped table of the
+        incompressible half-space; with `thickness`, the shipped table over
+        h/R; with `poisson`, the one over nu).
     extrapolate : bool
         Outside the table, answer with eqs (12)-(13) (Style et al.'s
         approximation, exact in the JKR and the liquid limits) and flag
@@ -354,7 +356,7 @@ def query(W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
     d/R = 1.71, extrapolated: True
     """
     if not isinstance(table, Table):
-        table = _open(table)
+        table = _open(table if table is not None else default_table(thickness, poisson))
     return table.query(W, sigma, R, mu=mu, E=E, thickness=thickness, poisson=poisson,
                        extrapolate=extrapolate, outside=outside)
 

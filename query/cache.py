@@ -31,6 +31,7 @@ import numpy as np
 from contactst.theory import closed_forms
 
 from . import interpolant
+from . import table as rows
 from .interpolant import GRID_U, GRID_V, KAPPA, Grid, Interpolant, build_grid
 from .table import fingerprint, read_marches
 
@@ -41,7 +42,8 @@ GRID_SUFFIX = ".grid.npz"
 def code_hash() -> str:
     """Hash of the source of the code the grid's numbers depend on."""
     h = hashlib.sha256()
-    for mod in (interpolant, closed_forms):
+    # rows: which rows of a march are table rows (read_marches)
+    for mod in (interpolant, closed_forms, rows):
         h.update(Path(mod.__file__).read_bytes())
     return h.hexdigest()[:10]
 

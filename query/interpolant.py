@@ -74,6 +74,7 @@ AXIS_COORDINATE = {"thickness": lambda h: 1.0 / np.asarray(h, float),
                    "poisson": lambda nu: np.asarray(nu, float)}
 AXIS_LABEL = {"thickness": "h/R", "poisson": "nu"}
 LAYER_RULE = "linear"
+REACH_RULE = "common"
 
 
 def jkr_radius(W_over_muR):
@@ -213,14 +214,19 @@ class Interpolant:
     s = 20, phi = 129 deg, where the corrections bend fastest); half the
     points in v gave 2.8e-4 and 1.2e-3."""
 
-    def __init__(self, grid: Grid, coordinate=None, rule: str = LAYER_RULE):
+    def __init__(self, grid: Grid, coordinate=None, rule: str = LAYER_RULE,
+                 reach_rule: str = REACH_RULE):
         """`coordinate`: the function of the further parameter's values the
         layers are interpolated in (default AXIS_COORDINATE of the grid's
-        axis); `rule`: 'linear' or 'cubic' between layers (layer_weights).
-        Both are hooks for comparing choices."""
+        axis); `rule`: 'linear' or 'cubic' between layers (layer_weights);
+        `reach_rule`: between layers, the reach common to both ('common':
+        no layer read past its own marches) or interpolated linearly
+        ('blended').  Hooks for comparing choices."""
         if rule not in ("linear", "cubic"):
             raise ValueError(f"rule must be 'linear' or 'cubic', got {rule!r}")
-        self.rule = rule
+        if reach_rule not in ("common", "blended"):
+            raise ValueError(f"reach_rule must be 'common' or 'blended', got {reach_rule!r}")
+        self.rule, self.reach_rule = rule, reach_rule
         self.grid = grid
         g = grid
         self.axis = g.axis_name
@@ -291,14 +297,25 @@ class Interpolant:
                                       + tu * tv * values[i + 1, j + 1, k])
         return out
 
-    def _per_march(self, values: np.ndarray, s, t) -> np.ndarray:
+    def _per_march(self, values: np.ndarray, s, t, reduce=None) -> np.ndarray:
         """A per-march quantity (K x S) at s and t: linear in v_limits(s)
-        between marches and linear in the axis coordinate between layers."""
+        between marches; between layers linear in the axis coordinate, or
+        with `reduce` (np.minimum, np.maximum) the extreme of the two
+        layers around t, so that no layer is read past its own reach."""
         s = np.asarray(s, float)
         t = self._axis_values(t, s.shape)
         vq, vm = v_limits(s), v_limits(self.grid.march_s)
         wk = self.layer_weights(t, "linear")  # a spline could overshoot a reach
-        return sum(wk[..., k] * np.interp(vq, vm, row) for k, row in enumerate(values))
+        per_layer = [np.interp(vq, vm, row) for row in values]
+        if reduce is None or len(per_layer) == 1:
+            return sum(wk[..., k] * v for k, v in enumerate(per_layer))
+        out = None
+        for k, v in enumerate(per_layer):
+            here = np.where(wk[..., k] > 0, v, np.nan)
+            out = here if out is None else np.where(np.isnan(out), here,
+                                                    np.where(np.isnan(here), out,
+                                                             reduce(out, here)))
+        return out
 
     def contact_angle(self, W_over_muR, s, d_over_R, t=None):
         """The contact line's polar angle on the sphere, degrees (0 at the
@@ -324,7 +341,9 @@ class Interpolant:
         """ln W/(mu R) range covered at each s (and t): linear in v between
         marches, linear in the axis coordinate between layers."""
         g = self.grid
-        return self._per_march(g.march_u_lo, s, t), self._per_march(g.march_u_hi, s, t)
+        common = self.reach_rule == "common"
+        return (self._per_march(g.march_u_lo, s, t, np.maximum if common else None),
+                self._per_march(g.march_u_hi, s, t, np.minimum if common else None))
 
     def phi_limit(self, s, t=None):
         """The largest contact-line angle (deg) the table answers at each s:
@@ -337,7 +356,8 @@ class Interpolant:
         held-out marches between table marches of different reach (s = 0.5,
         4, 15, 70) check the interpolated limit: their contacts inside it
         are answered within 1.3%."""
-        return self._per_march(self.grid.march_phi_hi, s, t)
+        return self._per_march(self.grid.march_phi_hi, s, t,
+                               np.minimum if self.reach_rule == "common" else None)
 
     def nearest_march(self, s: float, t: float | None = None) -> dict:
         """The table march nearest to (s, t), for messages: its s, the

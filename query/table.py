@@ -11,9 +11,23 @@ from pathlib import Path
 import numpy as np
 
 SHIPPED_TABLE = "contactst-table.h5"
+# The shipped tables over a further parameter (triads-only copies of the
+# `thickness` and `poisson` presets' sweeps: make axis-tables).
+SHIPPED_AXIS_TABLES = {"thickness": "contactst-thickness-table.h5",
+                       "poisson": "contactst-poisson-table.h5"}
 # A march's further parameters where its group does not record them: the
 # incompressible half-space.
 AXIS_DEFAULTS = {"thickness": math.inf, "poisson": 0.5}
+# On a compressible gel the no-slip contact remembers how it was made: the
+# march's first contact, of radius a_seed, is bonded at once, and the
+# contact grown from it carries that seed's tangential displacements until
+# it has grown well past it (on an incompressible gel a normal load moves
+# no surface point sideways, and there is nothing to remember).  At nu =
+# 0.3, s = 0 the depth is 9% off where it settles at a_seed, 0.4% at 2
+# a_seed and 0.2% at 2.5 a_seed, the same with a_seed halved
+# (benchmarks/seed_memory.py), so rows below SEED_MEMORY a_seed of a
+# compressible march are not table rows.
+SEED_MEMORY = 2.5
 
 
 @dataclass(frozen=True)
@@ -40,9 +54,22 @@ class Marches:
         return Marches(*(getattr(self, k)[mask] for k in self.__dataclass_fields__))
 
 
-def shipped_table() -> Path:
-    """The table installed with contactst (data/ in the source tree)."""
-    return Path(str(resources.files("contactst.data").joinpath(SHIPPED_TABLE)))
+def shipped_table(axis: str = "") -> Path:
+    """The table installed with contactst (data/ in the source tree): the
+    half-space's, or with `axis` ('thickness', 'poisson') the one over it."""
+    name = SHIPPED_AXIS_TABLES[axis] if axis else SHIPPED_TABLE
+    return Path(str(resources.files("contactst.data").joinpath(name)))
+
+
+def default_table(thickness=None, poisson=None) -> Path:
+    """The shipped table a query without --table reads: over h/R where a
+    layer's thickness is given, over nu where Poisson's ratio is, else the
+    half-space's; a ValueError for both (no table spans both)."""
+    if thickness is not None and poisson is not None:
+        raise ValueError("no shipped table spans both a layer's thickness and Poisson's ratio: "
+                         "give one of them (or a table of your own, --table)")
+    return shipped_table("thickness" if thickness is not None else
+                         "poisson" if poisson is not None else "")
 
 
 def fingerprint(path: Path) -> str:
@@ -137,18 +164,32 @@ def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = Fa
     return out
 
 
+def _seed_radius(attrs: dict) -> float:
+    """a/R of a march's first contact, from its solver options."""
+    import json
+
+    try:
+        return float(json.loads(attrs["solver_options"])["a_seed"])
+    except (KeyError, TypeError, ValueError):
+        raise ValueError("a march of a compressible gel without its solver options' a_seed: "
+                         "the rows it remembers cannot be told apart") from None
+
+
 def read_marches(path: Path, group: str = "marches") -> Marches:
     """The rows of every march in `group` ('marches': the table; 'holdout':
     the held-out marches) with a finite W, in grid order, with each row's
-    layer thickness h/R and Poisson's ratio."""
+    layer thickness h/R and Poisson's ratio; on a compressible gel from
+    SEED_MEMORY times the march's first contact on."""
     cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg",
                             *AXIS_DEFAULTS)}
     for m in stored_marches(path, (group,), ("W_over_muR", "d_over_R", "a_over_R", "phi"),
-                            axes=True):
+                            attrs=True, axes=True):
         W, d, a = m["W_over_muR"], m["d_over_R"], m["a_over_R"]
         # a row is usable only with all three finite and positive: one NaN
         # would spoil the whole spline
         ok = np.isfinite(W) & (W > 0) & np.isfinite(d) & (d > 0) & np.isfinite(a) & (a > 0)
+        if m["poisson"] < 0.5:
+            ok &= a >= SEED_MEMORY * _seed_radius(m["attrs"])
         cols["s"].append(np.full(int(ok.sum()), m["s"]))
         cols["W_over_muR"].append(W[ok])
         cols["d_over_R"].append(d[ok])

@@ -273,7 +273,12 @@ def preset(name: str) -> SweepSpec:
                 'auto' (the paper's loading below s = 2, which stops at the
                 equator; rolling from s = 2 up, which passes it) and the
                 fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
-                the contact line's reference radius reaches about 2 R).
+                the contact line's reference radius reaches about 2 R);
+    thickness:  the published s values x h/R = 1, 2, 5, 20, 100 (layers on
+                a rigid base), held out the published held-out s x h/R =
+                1.5, 10, to the equator on the default mesh: the shipped
+                table over h/R (make axis-tables);
+    poisson:    the same over nu = 0.3, 0.4, 0.45, 0.5, held out 0.35, 0.475.
     """
     if name == "quick":
         return SweepSpec(s_values=(0.0, 0.1, 1.0, 10.0, 100.0), a_max=0.5,
