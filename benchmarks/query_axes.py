@@ -96,8 +96,8 @@ def fit_case(interp_true, surface_fit, s, X, *, thickness=None, poisson=None, gi
         beads, left = synthetic_beads(interp_true, W, sigma, E, RADII, noise=noise, seed=seed,
                                       thickness=thickness, poisson=poisson)
         if not given:  # the same beads read as if on the incompressible half-space
-            beads.h[:] = np.inf
-            beads.nu[:] = 0.5
+            beads.h[:] = np.nan
+            beads.nu[:] = np.nan
             beads.mu[:] = E / 3.0
         try:
             r = fit_beads(beads, surface_fit)

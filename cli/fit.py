@@ -139,9 +139,15 @@ def _gel(r, g, key: str) -> float:
     return float(r.beads[key][[str(x) for x in r.beads["gel"]].index(str(g))])
 
 
+def _nu(r, g) -> float:
+    """Poisson's ratio of a fitted gel (0.5 where none was given)."""
+    nu = _gel(r, g, "nu")
+    return nu if math.isfinite(nu) else 0.5
+
+
 def _E(r, g) -> float:
     """Young's modulus of a fitted gel, Pa: E = 2 mu (1 + nu)."""
-    return 2 * r.mu[g] * (1 + _gel(r, g, "nu"))
+    return 2 * r.mu[g] * (1 + _nu(r, g))
 
 
 def _mN(v):
@@ -158,7 +164,7 @@ def _human(results, table_path, data, units) -> str:
     for r in results:
         gels = ", ".join(repr(g) for g in r.gels) if any(r.gels) else "(one gel)"
         mods = "; ".join(f"E = {_E(r, g) / 1e3:.4g} kPa (mu = {r.mu[g] / 1e3:.4g} kPa"
-                         + (f", nu = {_gel(r, g, 'nu'):g}" if _gel(r, g, "nu") != 0.5 else "")
+                         + (f", nu = {_nu(r, g):g}" if _nu(r, g) != 0.5 else "")
                          + (f", layer h = {_gel(r, g, 'h') / scale:.4g} {lu}"
                             if math.isfinite(_gel(r, g, "h")) else "") + ")"
                          for g in r.gels)
@@ -246,7 +252,7 @@ def _to_json(results, table_path, data, units, shared, plot) -> dict:
                  for i in range(len(r.beads["R"]))]
         fits.append({
             "gels": r.gels, "mu": r.mu, "E": {g: _E(r, g) for g in r.gels},
-            "poisson": {g: _gel(r, g, "nu") for g in r.gels},
+            "poisson": {g: _nu(r, g) for g in r.gels},
             "thickness": {g: _num(_gel(r, g, "h")) for g in r.gels},
             **params,
             "W_over_sigma": {"value": r.W_over_sigma, "ci": [_num(x) for x in r.W_over_sigma_ci],

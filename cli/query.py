@@ -109,9 +109,14 @@ def query(
         if table is None:
             from contactst._query.table import default_table
 
-            table = (default_table(*_batch_axes(header)) if batch is not None
-                     else default_table(thickness, poisson))
+            table = (default_table(inputs.get("thickness"), inputs.get("poisson"))
+                     if batch is not None else default_table(thickness, poisson))
         tab = Table(table)
+        if batch is not None and tab.axis and tab.axis not in inputs:
+            column = {"thickness": "h (the layer thickness, m)",
+                      "poisson": "nu (Poisson's ratio)"}[tab.axis]
+            raise ValueError(f"{tab.path} is a table over s and {tab.axis}: the batch file "
+                             f"needs a column {column}")
         if batch is None:
             res = tab.query(W, sigma, R, mu=mu, E=E, thickness=thickness, poisson=poisson,
                             extrapolate=extrapolate, outside="mask")
@@ -274,13 +279,6 @@ def _read_batch(source: str):
         nu = values.get("poisson", 0.5)
         values["mu"] = values.pop("E") / (2.0 * (1.0 + np.where(np.isfinite(nu), nu, 0.5)))
     return header, rows, values, errors
-
-
-def _batch_axes(header: list[str]):
-    """(thickness, poisson) markers of a batch file's further columns: the
-    shipped table to read when no --table is given."""
-    names = _map_header(header)
-    return ("h" if "thickness" in names else None, "nu" if "poisson" in names else None)
 
 
 def _map_header(header: list[str]) -> dict:

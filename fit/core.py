@@ -350,9 +350,13 @@ def _margins(b, surface, theta):
     (or ln s past the largest s); <= 0 inside."""
     W, sig = np.exp(theta)
     X, s = W / (b.mu * b.R), sig / (b.mu * b.R)
-    lo, hi = surface.interp.limits(s, surface.axis_of(b))
+    t = surface.axis_of(b)
+    lo, hi = surface.interp.limits(s, t)
     u = np.log(X)
     m = np.maximum(u - hi, lo - u)
+    if t is not None:  # outside the table's h/R or nu whatever W and sigma: never inside
+        t_lo, t_hi = surface.interp.axis_range
+        m = np.where((t < t_lo * (1 - 1e-12)) | (t > t_hi * (1 + 1e-12)), np.inf, m)
     with np.errstate(divide="ignore"):
         m = np.maximum(m, np.log(s / surface.interp.s_max))
         m = np.maximum(m, np.log(surface.interp.s_min / s) if surface.interp.s_min > 0 else -np.inf)

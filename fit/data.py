@@ -54,17 +54,19 @@ class Beads:
     mu: np.ndarray      # shear modulus of the bead's gel, Pa (NaN: not given in the file)
     gel: np.ndarray     # labels (str)
     line: np.ndarray    # line number in the file, for messages
-    h: np.ndarray = None   # thickness of the bead's gel layer, m (inf: a half-space)
-    nu: np.ndarray = None  # Poisson's ratio of the bead's gel (0.5: incompressible)
-    mu_from_E: np.ndarray = None  # mu read from an E column as E/3 (rescaled by set_gel)
+    h: np.ndarray = None   # thickness of the bead's gel layer, m (inf: a half-space; NaN: not given)
+    nu: np.ndarray = None  # Poisson's ratio of the bead's gel (NaN: not given, incompressible)
+    E: np.ndarray = None   # Young's modulus of the bead's gel, Pa, where given (NaN: mu was)
 
     def __post_init__(self):
-        if self.mu_from_E is None:
-            self.mu_from_E = np.zeros(self.R.shape, bool)
-        if self.h is None:
-            self.h = np.full(self.R.shape, np.inf)
-        if self.nu is None:
-            self.nu = np.full(self.R.shape, 0.5)
+        for name in ("h", "nu", "E"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.full(self.R.shape, np.nan))
+
+    @property
+    def poisson(self) -> np.ndarray:
+        """Poisson's ratio of each bead's gel, 0.5 where none was given."""
+        return np.where(np.isnan(self.nu), 0.5, self.nu)
 
     def __len__(self) -> int:
         return self.R.size
@@ -117,8 +119,7 @@ def beads_from_columns(columns, units: str = "m", where: str = "input") -> Beads
         raise ValueError(f"{where}: both E and mu are given: keep one")
     nan = np.full(n, np.nan)
     length = lambda f: got[f] * scale if got[f] is not None else nan.copy()  # noqa: E731
-    mu = (got["E"] / 3.0 if got["E"] is not None else
-          got["mu"] if got["mu"] is not None else nan.copy())
+    mu = got["mu"] if got["mu"] is not None else nan.copy()  # from E in set_modulus
     for f in ("R", "E", "mu"):
         v = got[f]
         if v is not None and not np.all(np.isfinite(v)):
@@ -126,48 +127,52 @@ def beads_from_columns(columns, units: str = "m", where: str = "input") -> Beads
     gel = got["gel"] if got["gel"] is not None else np.full(n, "", dtype=object)
     beads = Beads(R=length("R"), d=length("d"), a=length("a"), d_err=length("d_err"),
                   a_err=length("a_err"), mu=mu, gel=gel, line=np.arange(n) + 1,
-                  mu_from_E=np.full(n, got["E"] is not None))
+                  E=got["E"] if got["E"] is not None else nan.copy())
     check_beads(beads, units, where)
     return beads
 
 
 def set_gel(beads: Beads, thickness=None, poisson=None) -> None:
-    """The gel's layer thickness h (m) and Poisson's ratio nu on every bead
-    (one film under all of them), or the half-space's inf and 0.5; a
-    ValueError for values out of range.  Before set_modulus, which turns E
-    into mu through nu."""
+    """The gel's layer thickness h (m; inf: a half-space) and Poisson's
+    ratio nu on every bead (one film under all of them); a ValueError for
+    values out of range.  Before set_modulus, which turns E into mu
+    through nu."""
     if thickness is not None:
-        if not (math.isfinite(thickness) and thickness > 0):
-            raise ValueError(f"the layer thickness must be a finite number > 0 m, got {thickness}")
+        if not thickness > 0:
+            raise ValueError(f"the layer thickness must be > 0 (inf: a half-space), got {thickness}")
         beads.h[:] = thickness
     if poisson is not None:
         if not (math.isfinite(poisson) and -1 < poisson <= 0.5):
             raise ValueError(f"Poisson's ratio must be in (-1, 0.5], got {poisson}")
-        # an E column was read as E / 3 (incompressible): E = 2 mu (1 + nu)
-        beads.mu[beads.mu_from_E] *= 3.0 / (2.0 * (1.0 + poisson))
         beads.nu[:] = poisson
 
 
 def set_modulus(beads: Beads, E=None, mu=None) -> None:
-    """mu of every bead from E or mu (Pa) or the beads' own column (E = 2 mu
-    (1 + nu), with the beads' nu); one modulus per gel.  A ValueError naming
-    what is missing or implausible."""
-    in_file = bool(np.any(np.isfinite(beads.mu)))
+    """mu of every bead from E or mu (Pa) or the beads' own column, with
+    E = 2 mu (1 + nu) and the beads' nu (0.5 where none is given: E = 3 mu);
+    one modulus per gel.  A ValueError naming what is missing or
+    implausible.  mu from E is worked out afresh at every call, so a
+    changed nu is taken up."""
+    in_file = bool(np.any(np.isfinite(beads.mu) & np.isnan(beads.E)) or np.any(np.isfinite(beads.E)))
     if E is not None and mu is not None:
         raise ValueError("give the Young's modulus E or the shear modulus mu, not both")
-    given = E / (2.0 * (1.0 + beads.nu)) if E is not None else mu
     name = "E" if E is not None else "mu"
-    if given is not None:
+    if E is not None or mu is not None:
         if in_file:
             raise ValueError(f"the beads have a modulus column and {name} is given too: keep one")
         value = E if E is not None else mu
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a finite number > 0 Pa, got {value}")
-        beads.mu[:] = given
+        if E is not None:
+            beads.E[:] = E
+        else:
+            beads.mu[:] = mu
     elif not in_file:
         raise ValueError("missing the gel's modulus: E or mu in Pa (--youngs-modulus or "
                          "--shear-modulus), or an E or mu column with the beads")
-    E_all = 2 * beads.mu * (1 + beads.nu)
+    from_E = np.isfinite(beads.E)
+    beads.mu[from_E] = beads.E[from_E] / (2.0 * (1.0 + beads.poisson[from_E]))
+    E_all = 2 * beads.mu * (1 + beads.poisson)
     if np.any(E_all < E_MIN_PLAUSIBLE):
         raise ValueError(f"E = {float(np.min(E_all)):g} Pa is softer than any gel: the "
                          "modulus is in Pa (3 kPa is 3e3)")
@@ -232,14 +237,16 @@ def read_beads(path: str | Path, units: str = "m") -> Beads:
     line = np.array(numbers)
     if "E" in cols and "mu" in cols:
         raise ValueError(f"{path}: the header names both E and mu: keep one")
-    mu = column("E", True) / 3.0 if "E" in cols else column("mu", True)
+    # mu from E in set_modulus, through the gel's Poisson's ratio
+    E = column("E", True) if "E" in cols else np.full(n, np.nan)
+    mu = column("mu", True) if "mu" in cols else np.full(n, np.nan)
     if "gel" in cols:
         j = header.index(cols["gel"])
         gel = np.array([raw[j].strip() for raw in body], dtype=object)
     else:
         gel = np.full(n, "", dtype=object)
     beads = Beads(R=R, d=d, a=a, d_err=d_err, a_err=a_err, mu=mu, gel=gel, line=line,
-                  mu_from_E=np.full(n, "E" in cols))
+                  E=E)
     check_beads(beads, units, str(path))
     return beads
 
@@ -278,8 +285,9 @@ def check_beads(b: Beads, units: str = "m", where: str = "input") -> None:
         for name, v in (("d", d), ("a", a), ("d_err", b.d_err[i]), ("a_err", b.a_err[i])):
             if not np.isnan(v) and not v > 0:
                 bad(i, f"{name} must be > 0, got {v / LENGTH_UNITS.get(units, 1):g}")
-        if not np.isnan(b.mu[i]) and not b.mu[i] > 0:
-            bad(i, f"the modulus must be > 0 Pa, got {b.mu[i]:g} (mu)")
+        for name, v in (("mu", b.mu[i]), ("E", b.E[i])):
+            if not np.isnan(v) and not v > 0:
+                bad(i, f"the modulus must be > 0 Pa, got {v:g} ({name})")
     Rmax, Rmin = float(np.max(b.R)), float(np.min(b.R))
     if Rmax > R_MAX_PLAUSIBLE:
         hint = ("are the lengths in micrometres? pass --units um" if units == "m" else

@@ -35,23 +35,28 @@ class Surface:
     def axis_of(self, beads):
         """The further parameter of the table per bead (h/R or nu), None for
         a table over s alone; a ValueError where the beads' gel does not
-        match the table (a layer on a half-space table, and so on)."""
+        match the table (a layer on a half-space table, a table over h/R
+        without the thickness, and so on)."""
         axis = self.interp.axis
-        layer, compressible = np.isfinite(beads.h).any(), bool((beads.nu != 0.5).any())
+        layer = bool(np.isfinite(beads.h).any())
+        compressible = bool((beads.poisson != 0.5).any())
         if axis != "thickness" and layer:
             raise ValueError(f"the beads sit on a layer of given thickness, but {self.source} "
-                             "has no layers (a table over thickness: contactst sweep --preset "
-                             "thickness)")
+                             "has no layers (without a table the shipped table over h/R is "
+                             "read)")
         if axis != "poisson" and compressible:
-            raise ValueError(f"the beads' gel has Poisson's ratio {float(beads.nu[0]):g}, but "
-                             f"{self.source} is incompressible (a table over nu: contactst sweep "
-                             "--preset poisson)")
+            raise ValueError(f"the beads' gel has Poisson's ratio {float(beads.poisson[0]):g}, "
+                             f"but {self.source} is incompressible (without a table the shipped "
+                             "table over nu is read)")
         if axis == "thickness":
-            if not layer:
+            if np.isnan(beads.h).any():
                 raise ValueError(f"{self.source} is a table over layers (h/R): give the layer "
-                                 "thickness")
+                                 "thickness (--thickness, or thickness= in Python)")
             return beads.h / beads.R
         if axis == "poisson":
+            if np.isnan(beads.nu).any():
+                raise ValueError(f"{self.source} is a table over Poisson's ratio: give the gel's "
+                                 "nu (--poisson, or poisson= in Python)")
             return beads.nu
         return None
 

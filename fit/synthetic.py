@@ -36,8 +36,8 @@ def synthetic_beads(interp, W: float, sigma: float, E: float, R, noise: float = 
     beads = Beads(R=R[ok], d=d[ok], a=a[ok], d_err=np.full(n, np.nan), a_err=np.full(n, np.nan),
                   mu=np.full(n, mu), gel=np.full(n, gel, dtype=object),
                   line=np.flatnonzero(ok) + 2,
-                  h=np.full(n, np.inf if thickness is None else float(thickness)),
-                  nu=np.full(n, nu))
+                  h=np.full(n, np.nan if thickness is None else float(thickness)),
+                  nu=np.full(n, np.nan if poisson is None else nu), E=np.full(n, E))
     return beads, R[~ok]
 
 

@@ -64,8 +64,11 @@ def answer(W, sigma, mu, R, interp: Interpolant, extrapolate: bool = False, t=No
     if interp.axis and extrapolate:
         raise ValueError(f"a table over s and {AXIS_LABEL[interp.axis]} does not extrapolate: "
                          "eqs (12)-(13) are the incompressible half-space's")
-    W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
-    t = None if t is None else np.broadcast_to(np.asarray(t, float), W.shape)
+    if t is None:
+        W, sigma, mu, R = (np.asarray(x, float) for x in np.broadcast_arrays(W, sigma, mu, R))
+    else:
+        W, sigma, mu, R, t = (np.asarray(x, float)
+                              for x in np.broadcast_arrays(W, sigma, mu, R, t))
     with np.errstate(all="ignore"):
         X = W / (mu * R)
         s = sigma / (mu * R)
@@ -121,8 +124,13 @@ def _limit_message(code: int, nearest: float, X: float, s: float, mu: float, R: 
     if code == AXIS_OUTSIDE:
         label = AXIS_LABEL[interp.axis]
         lo, hi = interp.axis_range
-        hint = (" (a layer thicker than the table's thickest: the half-space table, without a "
-                "thickness, is its limit)" if interp.axis == "thickness" and t > hi else "")
+        if interp.axis == "thickness":
+            hint = (f" (h = {t * R:.4g} m for R = {R:.4g} m; the table holds h from {lo * R:.4g} "
+                    f"to {hi * R:.4g} m for this R")
+            hint += ("; a thicker layer's limit is the half-space: give no thickness)"
+                     if t > hi else ")")
+        else:
+            hint = ""
         return f"{label} = {t:.4g} is outside the table's {label} from {lo:g} to {hi:g}{hint}"
     if code == S_TOO_LARGE:
         return (f"s = sigma/(mu R) = {s:.4g} is beyond the table's largest s = {nearest:g}; "

@@ -20,8 +20,8 @@ import numpy as np
 from .answer import FIELD_NAMES, answer, check_column, check_value
 from .cache import load_interpolant
 from .interpolant import AXIS_LABEL, INSIDE, Interpolant
-from .table import (AXIS_DEFAULTS, default_table, provenance, shipped_table, stored_marches,
-                    table_parameters)
+from .table import (AXIS_DEFAULTS, default_table, file_axis, provenance, shipped_table,
+                    stored_marches, table_parameters)
 
 EXTRAPOLATED = "eqs (12)-(13)"  # Style et al.'s approximation, outside the table
 OUTSIDE_CHOICES = ("raise", "mask")
@@ -184,11 +184,10 @@ class Table:
             raise ValueError(f"table {self.path} does not exist")
         self.provenance = provenance(self.path)  # a ValueError if not a sweep file
         params = table_parameters(self.provenance)
-        extra = [p for p in params if p != "s"]
-        if len(extra) > 1 or any(p not in AXIS_DEFAULTS for p in extra):
+        if any(p != "s" and p not in AXIS_DEFAULTS for p in params):
             raise ValueError(f"{self.path} is a sweep over ({', '.join(params)}); the query reads "
                              "tables over s and at most one of thickness and poisson")
-        self.axis = extra[0] if extra else ""
+        self.axis = file_axis(self.path)  # a ValueError for a table over both
         self._interp: Interpolant | None = None
         self._marches: dict[str, tuple[March, ...]] = {}
 
@@ -238,14 +237,20 @@ class Table:
         """The further parameter's value per query (h/R or nu) from the
         inputs, or None for a table over s alone; a ValueError where a
         layer's thickness or Poisson's ratio is given to a table that does
-        not span it, or missing for one that does."""
+        not span it (other than the half-space's own inf and 0.5), or
+        missing for one that does."""
         given = {"thickness": thickness, "poisson": poisson}
         for name, value in given.items():
-            if value is not None and name != self.axis:
-                have = (f"over s and {AXIS_LABEL[self.axis]}" if self.axis
-                        else "the incompressible half-space's")
-                raise ValueError(f"{self.path} is {have} table: it has no {name} "
-                                 f"(a table over {name}: contactst sweep --preset {name})")
+            if name == self.axis or value is None:
+                continue
+            if np.any(np.asarray(value, float) != AXIS_DEFAULTS[name]):
+                have = (f"a table over s and {AXIS_LABEL[self.axis]}" if self.axis
+                        else "the incompressible half-space's table")
+                hint = ("without --table (table=None) the shipped table over "
+                        f"{AXIS_LABEL[name]} is read" if self.path != default_table(
+                            **{name: 1.0}) and not self.axis else
+                        "no shipped table spans both a layer and Poisson's ratio")
+                raise ValueError(f"{self.path} is {have}: it has no {name} ({hint})")
         if not self.axis:
             return None
         if given[self.axis] is None:
@@ -428,8 +433,7 @@ def _result(res: dict, values: dict, path: Path, outside: str) -> QueryResult:
                   regime=regime, extrapolated=extrapolated, valid=valid, reason=reason)
     shape = errors.shape
     keys = ("W", "sigma", "mu", "R", "thickness", "poisson")
-    defaults = {"thickness": np.inf, "poisson": 0.5}
-    inputs = {k: np.broadcast_to(values.get(k, defaults.get(k)), shape) for k in keys}
+    inputs = {k: np.broadcast_to(values.get(k, AXIS_DEFAULTS.get(k)), shape) for k in keys}
     fields = {k: np.asarray(v).reshape(shape) for k, v in fields.items()}
     fields["surface_share"] = np.where(valid, fields["surface_share"], np.nan)
     if shape == ():

@@ -43,8 +43,12 @@ the further parameter, all on one (u, v) box; a query between two values
 reads both and interpolates linearly in the coordinate t = AXIS_COORDINATE
 (R/h for a layer, so that the half-space is t = 0 and the layer's effect,
 first order in a/h for small contacts, is linear in t; nu itself for the
-gel's compressibility).  The per-march limits are interpolated linearly in
-t as well.
+gel's compressibility).  Between two values the reach is the one both
+reach (the larger smallest contact, the smaller largest one and
+contact-line angle), so that no layer is read past its own marches.  On the
+shipped tables a natural cubic spline through all values (rule 'cubic')
+is a little closer to the held-out marches (benchmarks/query_axes.py), but
+it reads every layer, some past their own reach; linear reads two.
 
 Domain.  Each march covers u from its smallest to its largest contact; a
 query's u limits are interpolated linearly in v between the two marches
@@ -55,6 +59,7 @@ W/(mu R) or s.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,6 +78,8 @@ INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL, AXIS_OUTSIDE =
 AXIS_COORDINATE = {"thickness": lambda h: 1.0 / np.asarray(h, float),
                    "poisson": lambda nu: np.asarray(nu, float)}
 AXIS_LABEL = {"thickness": "h/R", "poisson": "nu"}
+# Their values on the incompressible half-space (a march that records none).
+AXIS_DEFAULTS = {"thickness": math.inf, "poisson": 0.5}
 LAYER_RULE = "linear"
 REACH_RULE = "common"
 
@@ -154,8 +161,11 @@ def extrapolated(d_over_R, s):
 
 
 def table_axis(marches) -> str:
-    """The further parameter the rows span ('' if none): at most one."""
-    spans = [name for name in AXIS_COORDINATE if np.unique(getattr(marches, name)).size > 1]
+    """The further parameter the rows span ('' if none): the one with a
+    value other than the half-space's (AXIS_DEFAULTS), at most one; a table
+    of one layer, or one nu, spans it with a single value."""
+    spans = [name for name, default in AXIS_DEFAULTS.items()
+             if np.any(getattr(marches, name) != default)]
     if len(spans) > 1:
         raise ValueError(f"a table over s and {' and '.join(spans)} at once cannot be "
                          "interpolated: the query reads tables over s and one more parameter")
@@ -178,7 +188,7 @@ def build_grid(marches) -> Grid:
             missing = ", ".join(f"{s:g}" for s in np.setdiff1d(s_list, m.s))
             raise ValueError(f"the table has no finished march at s = {missing} for "
                              f"{AXIS_LABEL[axis]} = {x:g}: every value needs the same s grid "
-                             "(run the sweep again to resume it)")
+                             "(run the sweep again to retry it, or sweep without that s)")
     u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
     gu = np.linspace(u.min(), u.max(), GRID_U)
     gv = np.linspace(v.min(), v.max(), GRID_V)
@@ -257,6 +267,8 @@ class Interpolant:
             return np.ones(shape + (1,))
         ts = self._t_sorted
         tc = np.clip(self._coordinate(t), ts[0], ts[-1])
+        if K == 1:
+            return np.ones(shape + (1,))
         out = np.zeros(shape + (K,))
         if (rule or self.rule) == "cubic" and K >= 3:
             from scipy.interpolate import CubicSpline
@@ -268,6 +280,9 @@ class Interpolant:
             return out
         j = np.clip(np.searchsorted(ts, tc, side="right") - 1, 0, ts.size - 2)
         w = (tc - ts[j]) / (ts[j + 1] - ts[j])
+        # at a layer's own value (to round-off) read that layer alone, so
+        # that the reach there is its own
+        w = np.where(w < 1e-9, 0.0, np.where(w > 1 - 1e-9, 1.0, w))
         np.put_along_axis(out, self._order[j][..., None], (1 - w)[..., None], axis=-1)
         np.put_along_axis(out, self._order[j + 1][..., None], w[..., None], axis=-1)
         return out

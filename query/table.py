@@ -10,14 +10,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .interpolant import AXIS_DEFAULTS, table_axis  # the half-space's thickness and nu
+
 SHIPPED_TABLE = "contactst-table.h5"
 # The shipped tables over a further parameter (triads-only copies of the
 # `thickness` and `poisson` presets' sweeps: make axis-tables).
 SHIPPED_AXIS_TABLES = {"thickness": "contactst-thickness-table.h5",
                        "poisson": "contactst-poisson-table.h5"}
-# A march's further parameters where its group does not record them: the
-# incompressible half-space.
-AXIS_DEFAULTS = {"thickness": math.inf, "poisson": 0.5}
 # On a compressible gel the no-slip contact remembers how it was made: the
 # march's first contact, of radius a_seed, is bonded at once, and the
 # contact grown from it carries that seed's tangential displacements until
@@ -63,13 +62,16 @@ def shipped_table(axis: str = "") -> Path:
 
 def default_table(thickness=None, poisson=None) -> Path:
     """The shipped table a query without --table reads: over h/R where a
-    layer's thickness is given, over nu where Poisson's ratio is, else the
-    half-space's; a ValueError for both (no table spans both)."""
-    if thickness is not None and poisson is not None:
+    layer's thickness (other than inf) is given, over nu where a Poisson's
+    ratio (other than 0.5) is, else the half-space's; a ValueError for both
+    (no table spans both)."""
+    # the half-space's own values (inf, 0.5) are the half-space's table
+    layer = thickness is not None and bool(np.any(np.asarray(thickness, float) != math.inf))
+    compressible = poisson is not None and bool(np.any(np.asarray(poisson, float) != 0.5))
+    if layer and compressible:
         raise ValueError("no shipped table spans both a layer's thickness and Poisson's ratio: "
-                         "give one of them (or a table of your own, --table)")
-    return shipped_table("thickness" if thickness is not None else
-                         "poisson" if poisson is not None else "")
+                         "give one of them")
+    return shipped_table("thickness" if layer else "poisson" if compressible else "")
 
 
 def fingerprint(path: Path) -> str:
@@ -162,6 +164,16 @@ def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = Fa
                     m["attrs"] = {k: _attr(v) for k, v in g.attrs.items()}
                 out.append(m)
     return out
+
+
+def file_axis(path: Path) -> str:
+    """The further parameter a sweep file's table spans ('' for none): the
+    rule of interpolant.table_axis, read from its marches' attributes."""
+    from types import SimpleNamespace
+
+    ms = stored_marches(path, ("marches",), names=(), axes=True)
+    return table_axis(SimpleNamespace(**{name: np.array([m[name] for m in ms])
+                                         for name in AXIS_DEFAULTS}))
 
 
 def _seed_radius(attrs: dict) -> float:

@@ -4,12 +4,13 @@ HDF5 copy without the surface profiles and load curves, to ship or mail."""
 from __future__ import annotations
 
 import csv
-import hashlib
 import os
 from pathlib import Path
 
 import h5py
 import numpy as np
+
+from contactst._query.table import fingerprint
 
 from .grid import label_index
 
@@ -61,9 +62,10 @@ def export_triads_h5(table: Path, out: Path) -> int:
     attribute, /grid, /triads and, of every march (table and held-out), its
     attributes and its per-contact-size datasets (phi, a, d, W, Gamma, G,
     ...), but not the surface profiles or the load curves (two-dimensional
-    datasets): what the query and the fit read, at about a twentieth of the
-    size.  The copy records its source's content hash (root attribute
-    triads_only_of) and the sweep refuses to resume it.  Written to a
+    datasets): what the query and the fit read, in about a fifteenth of the
+    size for marches of 80 contact sizes.  The copy records its source's
+    content hash (root attribute triads_only_of) and the sweep refuses to
+    resume it.  Written to a
     temporary file and renamed, so `out` is never half written.  Returns the
     number of march groups copied."""
     table, out = Path(table), Path(out)
@@ -82,7 +84,7 @@ def export_triads_h5(table: Path, out: Path) -> int:
                 raise ValueError(f"{table} is not a contactst sweep file")
             for k, v in src.attrs.items():
                 dst.attrs[k] = v
-            dst.attrs[COPY_OF] = _content_hash(table)
+            dst.attrs[COPY_OF] = fingerprint(table)
             for name in ("grid", "triads"):
                 if name in src:
                     src.copy(src[name], dst, name=name)
@@ -102,10 +104,3 @@ def export_triads_h5(table: Path, out: Path) -> int:
         raise
     return n
 
-
-def _content_hash(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()[:20]

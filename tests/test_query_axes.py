@@ -135,6 +135,94 @@ def test_the_command_line_takes_a_layer_and_nu(tmp_path):
     assert f"{r.d:.8g}" in rows[1]
 
 
+def test_arrays_of_thickness_and_nu_broadcast_against_scalars():
+    t = Table(shipped_table("thickness"))
+    r = t.query(1e-3, 1e-3, R, mu=MU, thickness=[5 * R, 10 * R])
+    assert r.d.shape == (2,) and r.d[0] < r.d[1]  # the thinner layer is the stiffer
+    p = Table(shipped_table("poisson"))
+    r = p.query(1e-3, 1e-3, R, mu=MU, poisson=[0.3, 0.45])
+    assert r.d.shape == (2,) and np.all(r.valid)
+
+
+def test_the_half_spaces_own_values_read_the_half_space(half_space):
+    a = contactst.query(W=0.01, sigma=0.01, E=3e3, R=R, thickness=np.inf, poisson=0.5)
+    b = half_space.query(W=0.01, sigma=0.01, E=3e3, R=R)
+    assert a.d == b.d and a.source == b.source
+
+
+def test_the_reach_at_a_layers_own_value_is_that_layers():
+    """Within round-off of h/R = 2 the reach is h/R = 2's, not the smaller
+    of it and its neighbour's."""
+    t = Table(shipped_table("thickness")).interpolant
+    s = np.array([1.0, 1.0])
+    lo, hi = t.limits(s, np.array([2.0, np.nextafter(2.0, 0.0)]))
+    assert hi[0] == pytest.approx(hi[1], rel=1e-9)
+
+
+@pytest.mark.parametrize("h_over_R", [1.5, 10.0])
+def test_the_fit_on_held_out_fe_beads_recovers_w_and_sigma(h_over_R):
+    """Beads the interpolant never saw: each is a contact of a held-out FE
+    march at h/R = 1.5 or 10 (s = 0.5, 1.5, 4, 15), at one W and sigma, so
+    its radius is sigma/(mu s) and its layer h/R times that; the fit with
+    each bead's h returns W and sigma within the table's held-out error."""
+    from contactst._fit.core import fit_beads
+    from contactst._fit.data import Beads
+    from contactst._fit.surface import Surface
+
+    table = Table(shipped_table("thickness"))
+    held = read_marches(table.path, "holdout")
+    W_over_sigma, sigma = 0.5, 1e-2
+    rows = []
+    for s in (0.5, 1.5, 4.0, 15.0):
+        k = (held.s == s) & (held.thickness == h_over_R)
+        X = W_over_sigma * s
+        lnX = np.log(held.W_over_muR[k])
+        assert lnX[0] < np.log(X) < lnX[-1]
+        Rb = sigma / (MU * s)
+        d = np.exp(np.interp(np.log(X), lnX, np.log(held.d_over_R[k]))) * Rb
+        a = np.exp(np.interp(np.log(X), lnX, np.log(held.a_over_R[k]))) * Rb
+        rows.append((Rb, d, a))
+    Rb, d, a = (np.array(c) for c in zip(*rows))
+    n = Rb.size
+    beads = Beads(R=Rb, d=d, a=a, d_err=np.full(n, np.nan), a_err=np.full(n, np.nan),
+                  mu=np.full(n, MU), gel=np.full(n, "", dtype=object), line=np.arange(n) + 2,
+                  h=h_over_R * Rb)
+    r = fit_beads(beads, Surface(table.interpolant, source=str(table.path)))
+    assert r.n_used == n
+    assert r.W == pytest.approx(W_over_sigma * sigma, rel=0.02)
+    assert r.sigma == pytest.approx(sigma, rel=0.02)
+
+
+def test_the_modulus_of_beads_follows_nu_once():
+    """An E column turns into mu through the nu given, and loading the same
+    beads again with it does not turn it twice."""
+    from contactst._fit import load_beads
+
+    cols = {"R": [1e-5, 2e-5, 3e-5], "d": [1e-6, 2e-6, 3e-6], "E": [3e3, 3e3, 3e3]}
+    b = load_beads(cols, poisson=0.3)
+    np.testing.assert_allclose(b.mu, 3e3 / 2.6)
+    again = load_beads(b, poisson=0.3)
+    np.testing.assert_allclose(again.mu, 3e3 / 2.6)
+    np.testing.assert_allclose(load_beads(cols).mu, 1e3)
+
+
+def test_beads_outside_the_tables_layers_are_left_out():
+    """Beads of 0.7 to 3 R on a film of 2 R: those at h/R < 1 are outside the
+    table and named; the others are fitted."""
+    table = Table(shipped_table("thickness"))
+    radii = R * np.geomspace(0.7, 3.0, 10)
+    beads, left = synthetic_beads(table.interpolant, 5e-3, 1e-2, 3e3, radii[radii <= 2 * R],
+                                  noise=0.0, thickness=2 * R)
+    outside = radii[radii > 2 * R]
+    cols = {"R": np.concatenate([beads.R, outside]),
+            "d": np.concatenate([beads.d, 0.3 * outside]),
+            "a": np.concatenate([beads.a, 0.8 * outside])}
+    r = fit(cols, E=3e3, thickness=2 * R)
+    assert r.n_used == len(beads) and len(r.excluded) == outside.size
+    assert all("h/R" in why for *_, why in r.excluded)
+    assert r.W == pytest.approx(5e-3, rel=1e-3)
+
+
 def test_the_fit_on_a_film_recovers_w_and_sigma_when_h_is_given():
     """Beads of 0.7 to 1.4 R on one film of h = 2 R (h/R from 1.4 to 2.9),
     made from the thickness table's FE surface: with h given the fit

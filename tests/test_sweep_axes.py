@@ -128,3 +128,27 @@ def test_the_triads_only_copy_answers_as_the_file_and_is_not_resumed(layered, tm
     np.testing.assert_array_equal(a.d, b.d)
     with pytest.raises(StoreError, match="triads-only"):
         run_sweep(tiny(thickness_values=(0.5, math.inf)), copy, jobs=1)
+
+
+def test_a_table_of_one_poisson_ratio_answers_only_that_ratio(tmp_path, monkeypatch):
+    """A sweep at nu = 0.4 alone spans nu with one value: it answers at 0.4
+    and refuses 0.45 or a query without nu, rather than answering them with
+    its 0.4."""
+    monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path))
+    path = tmp_path / "one.h5"
+    summary = run_sweep(with_overrides(preset("quick"), s_values=(0.0, 1.0), a_max=0.1,
+                                       poisson_values=(0.4,)), path, jobs=1)
+    assert len(summary.finished) == 2
+    table = contactst.Table(path)
+    assert table.axis == "poisson"
+    from contactst._query.table import read_marches
+
+    rows = read_marches(path)
+    k = rows.s == 1.0
+    X = float(np.exp(np.log(rows.W_over_muR[k]).mean()))  # inside the reach at s = 1
+    q = dict(W=X * 1e-2, sigma=1e-2, mu=1e3, R=1e-5, outside="mask")
+    assert table.query(**q, poisson=0.4).valid
+    r = table.query(**q, poisson=0.45)
+    assert not r.valid and "outside the table's nu" in r.reason
+    with pytest.raises(ValueError, match="Poisson's ratio"):
+        table.query(**q)
