@@ -89,3 +89,10 @@ app = typer.Typer(
 @app.callback()
 def _main() -> None:
     """contactst command line."""
+
+
+def building(table) -> None:
+    """Say on stderr that a table's interpolation grid is being built (once
+    per table and contactst version: it is cached)."""
+    typer.echo(f"building the interpolation grid of {table}: seconds for each of its layers or "
+               "Poisson's ratios, once (it is cached)", err=True)

@@ -11,7 +11,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import app, shear_modulus_option
+from .app import app, building, shear_modulus_option
 
 
 class LengthUnit(str, Enum):
@@ -86,7 +86,7 @@ def fit(
             from contactst._query.table import default_table
 
             table = default_table(thickness, poisson)
-        tab = Table(table)
+        tab = Table(table, on_build=building)
     except ValueError as err:
         _fail(err, 2)
     results, failed = [], []

@@ -12,7 +12,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import (app, layer_thickness_option, poisson_option, radius_option,
+from .app import (app, building, layer_thickness_option, poisson_option, radius_option,
                   shear_modulus_option, surface_tension_option, work_of_adhesion_option,
                   youngs_modulus_option)
 
@@ -111,7 +111,7 @@ def query(
 
             table = (default_table(inputs.get("thickness"), inputs.get("poisson"))
                      if batch is not None else default_table(thickness, poisson))
-        tab = Table(table)
+        tab = Table(table, on_build=building)
         if batch is not None and tab.axis and tab.axis not in inputs:
             column = {"thickness": "h (the layer thickness, m)",
                       "poisson": "nu (Poisson's ratio)"}[tab.axis]

@@ -178,7 +178,8 @@ class Table:
     2.128e-06 m, transition
     """
 
-    def __init__(self, path: str | Path | None = None):
+    def __init__(self, path: str | Path | None = None, *, on_build=None):
+        self.on_build = on_build  # called with the path before the grid is built (cache.py)
         self.path = Path(path) if path is not None else shipped_table()
         if not self.path.is_file():
             raise ValueError(f"table {self.path} does not exist")
@@ -198,7 +199,7 @@ class Table:
     def interpolant(self) -> Interpolant:
         """The interpolant (from the grid file beside the table, the cache, or built)."""
         if self._interp is None:
-            self._interp = load_interpolant(self.path)
+            self._interp = load_interpolant(self.path, on_build=self.on_build)
         return self._interp
 
     def _group(self, group: str) -> tuple[March, ...]:

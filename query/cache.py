@@ -67,13 +67,17 @@ def grid_file(table: Path) -> Path:
     return table.with_name(table.stem + GRID_SUFFIX)
 
 
-def load_interpolant(table: Path, use_cache: bool = True) -> Interpolant:
+def load_interpolant(table: Path, use_cache: bool = True, on_build=None) -> Interpolant:
     """The interpolant of a sweep file: from its grid file or the cache when
-    their key matches (`use_cache`), else built (and cached)."""
+    their key matches (`use_cache`), else built (and cached).  `on_build`,
+    if given, is called with the table's path just before a build (seconds
+    per value of a further parameter): a hook to say so."""
     table = Path(table)
     if not table.is_file():
         raise ValueError(f"table {table} does not exist")
     if not use_cache:
+        if on_build is not None:
+            on_build(table)
         return Interpolant(build_grid(read_marches(table)))
     key = grid_key(table)
     path = cache_dir() / f"grid-{key}.npz"
@@ -81,6 +85,8 @@ def load_interpolant(table: Path, use_cache: bool = True) -> Interpolant:
         grid = read_grid(candidate, key)
         if grid is not None:
             return Interpolant(grid)
+    if on_build is not None:
+        on_build(table)
     grid = build_grid(read_marches(table))
     _save(path, grid, key)
     return Interpolant(grid)

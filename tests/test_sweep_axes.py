@@ -91,7 +91,8 @@ def test_the_query_reads_a_table_over_layers(layered, tmp_path, monkeypatch):
     from contactst._query.table import read_marches, stored_marches
 
     monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path))
-    table = contactst.Table(layered)
+    built = []
+    table = contactst.Table(layered, on_build=built.append)
     assert table.axis == "thickness"
     np.testing.assert_array_equal(table.axis_values, [0.5, np.inf])
     rows = read_marches(layered)
@@ -102,6 +103,8 @@ def test_the_query_reads_a_table_over_layers(layered, tmp_path, monkeypatch):
                           thickness=h_over_R * R)
         np.testing.assert_allclose(res.d_over_R, m.d_over_R, rtol=1e-3)
         np.testing.assert_allclose(res.a_over_R, m.a_over_R, rtol=1e-3)
+    assert built == [layered]  # the grid was built once, and said so
+    assert contactst.Table(layered, on_build=built.append).interpolant and len(built) == 1
     with pytest.raises(ValueError, match="layer thickness"):
         table.query(W=1e-3, sigma=1e-2, mu=mu, R=R)
     with pytest.raises(ValueError, match="no poisson"):
