@@ -8,7 +8,9 @@ A Dask nanny sets MALLOC_TRIM_THRESHOLD_=65536 in its workers' environment
 The same rolling march (converged mesh, one thread) is timed in fresh
 processes: with the environment as it is, with that variable set, and with
 it set plus sweep.memory.serve_arrays_from_the_heap(), which run_point calls
-before every march; medians of --repeat runs, interleaved.  Writes
+before every march, and the environment as it is plus that setting (what it
+would do for a march outside a sweep); medians of --repeat runs,
+interleaved.  Writes
 benchmarks/worker-heap-result.json.
 """
 
@@ -53,7 +55,8 @@ def main():
     plain.pop("MALLOC_TRIM_THRESHOLD_", None)
     nanny = plain | {"MALLOC_TRIM_THRESHOLD_": "65536"}
     cases = {"plain_s": (plain, False), "nanny_env_s": (nanny, False),
-             "nanny_env_with_heap_setting_s": (nanny, True)}
+             "nanny_env_with_heap_setting_s": (nanny, True),
+             "plain_with_heap_setting_s": (plain, True)}
     runs = {k: [] for k in cases}
     for _ in range(args.repeat):  # interleaved, so a slow spell hits every case
         for k, (env, heap) in cases.items():
@@ -64,6 +67,9 @@ def main():
     out["slowdown_nanny_env"] = round(out["nanny_env_s"] / out["plain_s"], 2)
     out["slowdown_with_heap_setting"] = round(out["nanny_env_with_heap_setting_s"]
                                               / out["plain_s"], 2)
+    # what the setting does for a march outside a Dask worker (run_march, solve)
+    out["plain_with_heap_setting_over_plain"] = round(out["plain_with_heap_setting_s"]
+                                                      / out["plain_s"], 2)
     OUT.write_text(json.dumps(out, indent=1) + "\n")
     print(json.dumps(out, indent=1))
 
