@@ -33,14 +33,14 @@ def radius_option():
 
 def layer_thickness_option():
     return typer.Option("--thickness",
-                        help="Thickness h of the gel layer on its rigid base, m, for a table "
-                             "over h/R (--table; contactst sweep --preset thickness).")
+                        help="Thickness h of the gel layer on its rigid base, m: read from the "
+                             "shipped table over h/R (1 to 100), or from --table's.")
 
 
 def poisson_option():
     return typer.Option("--poisson", "--nu",
-                        help="The gel's Poisson's ratio nu, for a table over nu (--table; "
-                             "contactst sweep --preset poisson); E = 2 mu (1 + nu).")
+                        help="The gel's Poisson's ratio nu: read from the shipped table over nu "
+                             "(0.3 to 0.5), or from --table's; E = 2 mu (1 + nu).")
 
 
 class Growth(str, Enum):

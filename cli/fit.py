@@ -38,10 +38,11 @@ def fit(
                         "(um: micrometres).")] = LengthUnit.m,
     thickness: Annotated[Optional[float], typer.Option(
         "--thickness", help="Thickness of the gel layer on its rigid base under every bead, "
-                            "in --units, for a table over h/R (--table).")] = None,
+                            "in --units: fitted on the shipped table over h/R, or --table's.")]
+        = None,
     poisson: Annotated[Optional[float], typer.Option(
-        "--poisson", "--nu", help="The gel's Poisson's ratio, known, for a table over nu "
-                                  "(--table).")] = None,
+        "--poisson", "--nu", help="The gel's Poisson's ratio, known: fitted on the shipped "
+                                  "table over nu, or --table's.")] = None,
     shared: Annotated[bool, typer.Option(
         "--shared", help="One W and one sigma for all gels (default: each gel its own).")] = False,
     table: Annotated[Optional[Path], typer.Option(
