@@ -150,9 +150,9 @@ def query(
     bad = np.array([e is not None for e in errors], dtype=bool)
     placeholder = {"thickness": 1.0, "poisson": 0.5}
     arr = {k: np.where(bad, placeholder.get(k, 1.0), inputs[k])
-           for k in FIELDS + OPTIONAL_FIELDS if k in inputs}
-    try:
-        answered = tab.query(arr["W"], arr["sigma"], arr["R"], mu=arr["mu"],
+           for k in FIELDS + ("E",) + OPTIONAL_FIELDS if k in inputs}
+    try:  # E turns into mu (through nu) in the query, as for a single one
+        answered = tab.query(arr["W"], arr["sigma"], arr["R"], mu=arr.get("mu"), E=arr.get("E"),
                              thickness=arr.get("thickness"), poisson=arr.get("poisson"),
                              extrapolate=extrapolate, outside="mask")
     except ValueError as err:  # the table and the columns do not match
@@ -239,7 +239,7 @@ def _check_single(W, sigma, mu, E, R) -> None:
 
 def _read_batch(source: str):
     """The header, rows as given (lists of strings), the inputs as arrays by
-    field (mu from E where E is given), and per-row errors (None if valid)."""
+    field (mu or E as the file gives it), and per-row errors (None if valid)."""
     import csv
 
     import numpy as np
@@ -275,9 +275,6 @@ def _read_batch(source: str):
         for i in np.flatnonzero(check_column(field, vals)):
             errors[i] = errors[i] or check_value(field, float(vals[i]))
         values[field] = vals
-    if "E" in values:
-        nu = values.get("poisson", 0.5)
-        values["mu"] = values.pop("E") / (2.0 * (1.0 + np.where(np.isfinite(nu), nu, 0.5)))
     return header, rows, values, errors
 
 

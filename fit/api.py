@@ -31,14 +31,7 @@ def load_beads(beads, *, E=None, mu=None, units: str = "m", thickness=None,
     else:
         raise ValueError("beads must be a CSV path, a mapping of columns (R, d and/or a, ...), "
                          f"a numpy structured array or a Beads, got {type(beads).__name__}")
-    from .data import LENGTH_UNITS
-
-    if thickness is not None and not thickness > 0:
-        raise ValueError(f"the layer thickness must be > 0 {units} (inf: a half-space), "
-                         f"got {thickness}")
-    if units not in LENGTH_UNITS:
-        raise ValueError(f"the length unit must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
-    set_gel(b, None if thickness is None else thickness * LENGTH_UNITS[units], poisson)
+    set_gel(b, thickness, poisson, units)
     set_modulus(b, E, mu)
     return b
 

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from contactst._query.answer import check_column, check_value
+
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "um": 1e-6, "nm": 1e-9}
 ALIASES = {
     "R": ("r", "radius"),
@@ -132,18 +134,22 @@ def beads_from_columns(columns, units: str = "m", where: str = "input") -> Beads
     return beads
 
 
-def set_gel(beads: Beads, thickness=None, poisson=None) -> None:
-    """The gel's layer thickness h (m; inf: a half-space) and Poisson's
-    ratio nu on every bead (one film under all of them); a ValueError for
-    values out of range.  Before set_modulus, which turns E into mu
-    through nu."""
+def set_gel(beads: Beads, thickness=None, poisson=None, units: str = "m") -> None:
+    """The gel's layer thickness h (in `units`; inf: a half-space) and
+    Poisson's ratio nu on every bead (one film under all of them), by the
+    query's rule of what each may be; a ValueError for values out of range.
+    Before set_modulus, which turns E into mu through nu."""
+    if units not in LENGTH_UNITS:
+        raise ValueError(f"the length unit must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
     if thickness is not None:
-        if not thickness > 0:
-            raise ValueError(f"the layer thickness must be > 0 (inf: a half-space), got {thickness}")
-        beads.h[:] = thickness
+        if check_column("thickness", np.asarray(thickness, float)):
+            raise ValueError(f"the layer thickness must be > 0 {units} (inf: a half-space), "
+                             f"got {thickness}")
+        beads.h[:] = thickness * LENGTH_UNITS[units]
     if poisson is not None:
-        if not (math.isfinite(poisson) and -1 < poisson <= 0.5):
-            raise ValueError(f"Poisson's ratio must be in (-1, 0.5], got {poisson}")
+        why = check_value("poisson", poisson)
+        if why:
+            raise ValueError(why)
         beads.nu[:] = poisson
 
 
@@ -153,7 +159,7 @@ def set_modulus(beads: Beads, E=None, mu=None) -> None:
     one modulus per gel.  A ValueError naming what is missing or
     implausible.  mu from E is worked out afresh at every call, so a
     changed nu is taken up."""
-    in_file = bool(np.any(np.isfinite(beads.mu) & np.isnan(beads.E)) or np.any(np.isfinite(beads.E)))
+    in_file = bool(np.any(np.isfinite(beads.mu) | np.isfinite(beads.E)))
     if E is not None and mu is not None:
         raise ValueError("give the Young's modulus E or the shear modulus mu, not both")
     name = "E" if E is not None else "mu"

@@ -9,6 +9,7 @@ import numpy as np
 from contactst._query.interpolant import (AXIS_LABEL, AXIS_OUTSIDE, BELOW_SMALLEST, BEYOND_LARGEST,
                                          S_TOO_LARGE, S_TOO_SMALL, Interpolant, contact_line_angle,
                                          v_of)
+from contactst._query.table import off_half_space
 from contactst.theory import style_depth
 
 
@@ -38,8 +39,8 @@ class Surface:
         match the table (a layer on a half-space table, a table over h/R
         without the thickness, and so on)."""
         axis = self.interp.axis
-        layer = bool(np.isfinite(beads.h).any())
-        compressible = bool((beads.poisson != 0.5).any())
+        layer = off_half_space("thickness", beads.h)
+        compressible = off_half_space("poisson", beads.nu)
         if axis != "thickness" and layer:
             raise ValueError(f"the beads sit on a layer of given thickness, but {self.source} "
                              "has no layers (without a table the shipped table over h/R is "

@@ -23,24 +23,28 @@ EXTRAPOLATE_HINT = "--extrapolate, or extrapolate=True in Python, answers with e
 
 
 def check_value(field: str, value: float) -> str | None:
-    """None if `value` is a valid `field`, else the reason it is not."""
+    """None if `value` is a valid `field` (check_column's rule), else the
+    reason it is not."""
+    if not check_column(field, np.asarray(value, float)):
+        return None
     name = FIELD_NAMES[field]
-    if field == "thickness":  # inf: the half-space, a table's thickest layer can be one
-        return None if value > 0 else f"{name} must be > 0 m (inf: a half-space), got {value}"
+    if field == "thickness":  # inf is valid: the half-space
+        return f"{name} must be > 0 m (inf: a half-space), got {value}"
     if not math.isfinite(value):
         return f"{name} must be a finite number, got {value}"
     if field == "sigma":
-        return None if value >= 0 else f"{name} must be >= 0 N/m, got {value}"
+        return f"{name} must be >= 0 N/m, got {value}"
     if field == "poisson":
-        return None if -1 < value <= 0.5 else f"{name} must be in (-1, 0.5], got {value}"
-    unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m", "thickness": "m"}[field]
-    return None if value > 0 else f"{name} must be > 0 {unit}, got {value}"
+        return f"{name} must be in (-1, 0.5], got {value}"
+    unit = {"W": "N/m", "mu": "Pa", "E": "Pa", "R": "m"}[field]
+    return f"{name} must be > 0 {unit}, got {value}"
 
 
 def check_column(field: str, values: np.ndarray) -> np.ndarray:
-    """Vectorised check_value: a boolean mask of the invalid entries."""
+    """A boolean mask of the invalid entries of a field: the one rule of
+    what each input may be."""
     with np.errstate(invalid="ignore"):
-        if field == "thickness":
+        if field == "thickness":  # inf: the half-space, a table's thickest layer can be one
             return ~(values > 0)
         if field == "poisson":
             return ~(np.isfinite(values) & (values > -1) & (values <= 0.5))

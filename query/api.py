@@ -20,8 +20,8 @@ import numpy as np
 from .answer import FIELD_NAMES, answer, check_column, check_value
 from .cache import load_interpolant
 from .interpolant import AXIS_LABEL, INSIDE, Interpolant
-from .table import (AXIS_DEFAULTS, default_table, file_axis, provenance, shipped_table,
-                    stored_marches, table_parameters)
+from .table import (AXIS_DEFAULTS, default_table, file_axis, off_half_space, provenance,
+                    shipped_table, stored_marches, table_parameters)
 
 EXTRAPOLATED = "eqs (12)-(13)"  # Style et al.'s approximation, outside the table
 OUTSIDE_CHOICES = ("raise", "mask")
@@ -188,7 +188,9 @@ class Table:
         if any(p != "s" and p not in AXIS_DEFAULTS for p in params):
             raise ValueError(f"{self.path} is a sweep over ({', '.join(params)}); the query reads "
                              "tables over s and at most one of thickness and poisson")
-        self.axis = file_axis(self.path)  # a ValueError for a table over both
+        # a ValueError for a table over both; a sweep over s alone has none
+        # (and the shell query's start-up need not read its marches)
+        self.axis = file_axis(self.path) if len(params) > 1 else ""
         self._interp: Interpolant | None = None
         self._marches: dict[str, tuple[March, ...]] = {}
 
@@ -242,15 +244,14 @@ class Table:
         missing for one that does."""
         given = {"thickness": thickness, "poisson": poisson}
         for name, value in given.items():
-            if name == self.axis or value is None:
-                continue
-            if np.any(np.asarray(value, float) != AXIS_DEFAULTS[name]):
-                have = (f"a table over s and {AXIS_LABEL[self.axis]}" if self.axis
-                        else "the incompressible half-space's table")
-                hint = ("without --table (table=None) the shipped table over "
-                        f"{AXIS_LABEL[name]} is read" if self.path != default_table(
-                            **{name: 1.0}) and not self.axis else
-                        "no shipped table spans both a layer and Poisson's ratio")
+            if name != self.axis and off_half_space(name, value):
+                if self.axis:
+                    have = f"a table over s and {AXIS_LABEL[self.axis]}"
+                    hint = "no shipped table spans both a layer and Poisson's ratio"
+                else:
+                    have = "the incompressible half-space's table"
+                    hint = ("without --table (table=None) the shipped table over "
+                            f"{AXIS_LABEL[name]} is read")
                 raise ValueError(f"{self.path} is {have}: it has no {name} ({hint})")
         if not self.axis:
             return None

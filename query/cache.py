@@ -75,20 +75,18 @@ def load_interpolant(table: Path, use_cache: bool = True, on_build=None) -> Inte
     table = Path(table)
     if not table.is_file():
         raise ValueError(f"table {table} does not exist")
-    if not use_cache:
-        if on_build is not None:
-            on_build(table)
-        return Interpolant(build_grid(read_marches(table)))
-    key = grid_key(table)
-    path = cache_dir() / f"grid-{key}.npz"
-    for candidate in (grid_file(table), path):
-        grid = read_grid(candidate, key)
-        if grid is not None:
-            return Interpolant(grid)
+    if use_cache:
+        key = grid_key(table)
+        path = cache_dir() / f"grid-{key}.npz"
+        for candidate in (grid_file(table), path):
+            grid = read_grid(candidate, key)
+            if grid is not None:
+                return Interpolant(grid)
     if on_build is not None:
         on_build(table)
     grid = build_grid(read_marches(table))
-    _save(path, grid, key)
+    if use_cache:
+        _save(path, grid, key)
     return Interpolant(grid)
 
 

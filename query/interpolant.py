@@ -263,12 +263,10 @@ class Interpolant:
         t outside the table's values is clipped (evaluate flags it)."""
         shape = np.shape(t)
         K = self._t.size
-        if not self.axis:
+        if K == 1:  # a table over s alone, or of one layer
             return np.ones(shape + (1,))
         ts = self._t_sorted
         tc = np.clip(self._coordinate(t), ts[0], ts[-1])
-        if K == 1:
-            return np.ones(shape + (1,))
         out = np.zeros(shape + (K,))
         if (rule or self.rule) == "cubic" and K >= 3:
             from scipy.interpolate import CubicSpline
@@ -321,16 +319,12 @@ class Interpolant:
         t = self._axis_values(t, s.shape)
         vq, vm = v_limits(s), v_limits(self.grid.march_s)
         wk = self.layer_weights(t, "linear")  # a spline could overshoot a reach
-        per_layer = [np.interp(vq, vm, row) for row in values]
-        if reduce is None or len(per_layer) == 1:
-            return sum(wk[..., k] * v for k, v in enumerate(per_layer))
-        out = None
-        for k, v in enumerate(per_layer):
-            here = np.where(wk[..., k] > 0, v, np.nan)
-            out = here if out is None else np.where(np.isnan(out), here,
-                                                    np.where(np.isnan(here), out,
-                                                             reduce(out, here)))
-        return out
+        per_layer = np.stack([np.interp(vq, vm, row) for row in values], axis=-1)
+        if reduce is None:
+            return (wk * per_layer).sum(axis=-1)
+        # the extreme over the layers read (weight > 0): the others stand aside
+        aside = np.inf if reduce is np.minimum else -np.inf
+        return reduce.reduce(np.where(wk > 0, per_layer, aside), axis=-1)
 
     def contact_angle(self, W_over_muR, s, d_over_R, t=None):
         """The contact line's polar angle on the sphere, degrees (0 at the

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import hashlib
-import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -60,14 +59,21 @@ def shipped_table(axis: str = "") -> Path:
     return Path(str(resources.files("contactst.data").joinpath(name)))
 
 
+def off_half_space(name: str, value) -> bool:
+    """Whether a layer thickness or Poisson's ratio (None or NaN: not given)
+    is anywhere other than the half-space's own (inf, 0.5: AXIS_DEFAULTS)."""
+    if value is None:
+        return False
+    v = np.asarray(value, float)
+    return bool(np.any(~np.isnan(v) & (v != AXIS_DEFAULTS[name])))
+
+
 def default_table(thickness=None, poisson=None) -> Path:
     """The shipped table a query without --table reads: over h/R where a
     layer's thickness (other than inf) is given, over nu where a Poisson's
     ratio (other than 0.5) is, else the half-space's; a ValueError for both
     (no table spans both)."""
-    # the half-space's own values (inf, 0.5) are the half-space's table
-    layer = thickness is not None and bool(np.any(np.asarray(thickness, float) != math.inf))
-    compressible = poisson is not None and bool(np.any(np.asarray(poisson, float) != 0.5))
+    layer, compressible = off_half_space("thickness", thickness), off_half_space("poisson", poisson)
     if layer and compressible:
         raise ValueError("no shipped table spans both a layer's thickness and Poisson's ratio: "
                          "give one of them")
@@ -146,7 +152,7 @@ def stored_marches(path: Path, groups=("marches",), names=None, attrs: bool = Fa
     out = []
     with _open_sweep(path) as f:
         if not axes:
-            require_s_only(path, f.attrs, "this reader")
+            require_s_only(path, f.attrs)
         for group in groups:
             # groups in grid order: their names start with the grid index (as
             # sweep.grid.label_index reads them; not imported, because
