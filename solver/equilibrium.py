@@ -31,6 +31,7 @@ import numpy as np
 
 from .contact import BondedSet, sphere_centre
 from .gel import Gel
+from .guard import Guard, Inadmissible
 from .linalg import Factorization, LinearSolveError, LinearSolver, SymmetricUpper
 
 CHORD_CONTRACTION = 0.2
@@ -296,9 +297,12 @@ def _rhs(gel, bonds, x, delta, mode, node, load):
 def solve_state(gel: Gel, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
                 mode: str, node: int | None = None, delta: float | None = None,
                 load: float = 0.0, lu: BorderedLU | None = None, xtol: float = 1e-10,
-                max_iter: int = 40, min_jacobian: float = 0.05,
-                linear: LinearContext | None = None, nodal_guard: bool = False) -> State:
+                max_iter: int = 40, linear: LinearContext | None = None,
+                guard: Guard | None = None) -> State:
     """Equilibrium state from the initial guess (x0, delta0).
+
+    The converged state must pass `guard` (guard.Guard; None: J >= 0.05 at
+    every quadrature point).
 
     `lu`, a factorisation for the same bonded set at a nearby state, is used
     for the first (chord) steps.  A factorisation is refreshed when it stops
@@ -345,14 +349,10 @@ def solve_state(gel: Gel, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
         contraction = merit_try / merit if merit > 0 else 0.0
         y, x, b, P, row, R, merit = y_try, x_try, b_try, P_try, row_try, R_try, merit_try
         if small:
-            jmin = gel.bulk.min_jacobian(x)
-            if nodal_guard:
-                jnode = gel.bulk.min_nodal_jacobian(x)
-                if jnode <= 0.0:
-                    raise ConvergenceError(f"a cell is folded at a node (J = {jnode:.3f} there, "
-                                           f"min J = {jmin:.3f} at the quadrature points)")
-            if jmin < min_jacobian:
-                raise ConvergenceError(f"elements nearly inverted (min J = {jmin:.3f})")
+            try:
+                (guard or Guard(gel.bulk, gel.surface_nodes)).check(x, bonds.nodes)
+            except Inadmissible as err:
+                raise ConvergenceError(str(err)) from None
             return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,
                          factorizations=n_fact, lu=lu, residual=R)
         fresh = False

@@ -27,6 +27,7 @@ from .contact import BondedSet, gap, polar_angle, sphere_centre
 from .equilibrium import (BorderedLU, ConvergenceError, LinearContext, State,
                           fixed_contact_tangent, solve_state)
 from .gel import Gel
+from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
 from .records import ContactSize, MarchResult, assemble
 from .steps import check_no_penetration, march_options, seed_state, seeded_contact, simpson
@@ -54,7 +55,12 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
     profile_nodes = nodes[gel.X[0, nodes] <= options.profile_radius]
     n_vertices = gel.mesh.p.shape[1]  # P2 numbering: vertices first, then edges
     linear = LinearContext(gel, options.linear_solver)
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear)
+    # The nodal guard once the contact line's cells are exempt: elsewhere
+    # no cell may fold, even at a node.
+    guard = Guard(gel.bulk, gel.surface_nodes, nodal=options.tip_rings > 0,
+                  tip_rings=options.tip_rings)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear, guard=guard)
+    tip_seen = 0
 
     sizes: list[ContactSize] = []
     failure = None
@@ -118,16 +124,21 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             its += carry_its + loaded.iterations
             n_fact += carry_fact + loaded.factorizations + 1
             carry_its = carry_fact = 0
-        except ConvergenceError as err:
+            gamma = gel.energy(unloaded.x)
+            if options.tip_rings:
+                check_size(sizes[-1].phi if sizes else None, phi, gamma, w_load + w_unload)
+        except (ConvergenceError, Inadmissible) as err:
             failure = f"contact step {k} (node at r = {gel.X[0, node]:.4g} R): {err}"
             break
         pr = gel.positions(unloaded.x, profile_nodes)
         sizes.append(ContactSize(
-            phi=phi, a_over_R=offset[0], d_raw=unloaded.delta, Gamma=gel.energy(unloaded.x),
+            phi=phi, a_over_R=offset[0], d_raw=unloaded.delta, Gamma=gamma,
             Gamma_work=w_load + w_unload, load_delta=loaded.delta, load_P=loaded.load,
             unload_delta=deltas, unload_P=np.asarray(loads, dtype=float),
             tension_delta=t_delta, tension_P=t_P, profile_r=pr[:, 0], profile_z=pr[:, 1],
-            newton_iterations=its, factorizations=n_fact))
+            newton_iterations=its, factorizations=n_fact,
+            tip_states=guard.tip_states - tip_seen))
+        tip_seen = guard.tip_states
         prev = here
         if on_size is not None:
             on_size(gel, unloaded, sizes[-1])

@@ -13,6 +13,7 @@ MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
 AUTO_ROLLING_FROM_S = 2.0  # growth 'auto': rolling from this s up, loading below
 S_MAX = 1000.0
 MIN_THICKNESS = 0.1  # h/R: 50 times the innermost ring of the default mesh
+MAX_TIP_RINGS = 4  # more would exempt cells that are not at the contact line
 
 
 # How the contact grows from the seed: the paper's 'loading' (pushed in, and
@@ -65,6 +66,14 @@ class SolverOptions:
         pulled into tension (to loading.TENSION_DEPTH times the contact's
         loading stroke), for the equilibria under load (solver/under_load.py).  With
         it the unloading curve is sampled at every size.
+    tip_rings : int
+        0 (the default): every cell must pass the guard (J >= 0.05 at the
+        quadrature points; growth 'rolling' also refuses a cell folded at
+        a node).  k > 0: the k layers of cells around the contact line are
+        exempt, the nodal guard holds everywhere else (growth 'loading'
+        too), and the march stops where its global checks fail instead
+        (guard.py).  Each size records how many of its
+        states needed the exemption (MarchResult.tip_states).
     """
 
     mesh: MeshOptions = MeshOptions()
@@ -78,6 +87,7 @@ class SolverOptions:
     record_every: int = 1
     energy_check_every: int = 4
     tension_samples: int = 0
+    tip_rings: int = 0
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -142,5 +152,8 @@ def check(options: SolverOptions) -> None:
     if options.tension_samples and options.growth == "rolling":
         raise ValueError("tension_samples applies to growth 'loading' (the contact made under "
                          "load) only")
+    if not (isinstance(options.tip_rings, int) and 0 <= options.tip_rings <= MAX_TIP_RINGS):
+        raise ValueError(f"tip_rings must be an integer in [0, {MAX_TIP_RINGS}], "
+                         f"got {options.tip_rings!r}")
     if options.a_seed >= 0.5:
         raise ValueError("a_seed must be < 0.5 R")

@@ -39,6 +39,8 @@ class ContactSize:
     profile_z: np.ndarray
     newton_iterations: int      # since the last recorded size
     factorizations: int
+    tip_states: int = 0         # of the states since the last recorded size, those accepted
+                                # with cells at the contact line failing the guard (guard.py)
 
     @property
     def area(self) -> float:
@@ -81,6 +83,13 @@ class MarchResult:
     failure: str | None = None
     thickness: float | None = None  # h/R of a layer on a rigid base; None: half-space
     poisson: float = 0.5            # small-strain Poisson's ratio (0.5: incompressible)
+    # states accepted with cells at the contact line failing the guard, per
+    # size (guard.py); None: zeros (files written before it was recorded)
+    tip_states: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.tip_states is None:
+            self.tip_states = np.zeros(np.shape(self.phi), dtype=int)
 
     @property
     def W_over_muR(self) -> np.ndarray:
@@ -111,7 +120,7 @@ class MarchResult:
 STORED = ("phi", "a_over_R", "area", "d_over_R", "d_raw", "d_noise", "W_over_muR",
           "W_over_sigma", "Gamma", "Gamma_work", "G", "G_noise", "newton_iterations",
           "factorizations", "load_delta", "load_P", "unload_delta", "unload_P",
-          "tension_delta", "tension_P", "profiles_r", "profiles_z")
+          "tension_delta", "tension_P", "profiles_r", "profiles_z", "tip_states")
 
 
 def assemble(sizes: list[ContactSize], *, s: float, n_dofs: int, options: dict,
@@ -150,6 +159,7 @@ def assemble(sizes: list[ContactSize], *, s: float, n_dofs: int, options: dict,
         profiles_z=block("profile_z"),
         newton_iterations=column("newton_iterations", float).astype(int),
         factorizations=column("factorizations", float).astype(int),
+        tip_states=column("tip_states", float).astype(int),
         n_dofs=n_dofs, options=options, wall_time=wall_time, failure=failure,
         thickness=thickness, poisson=poisson)
 

@@ -53,6 +53,7 @@ import numpy as np
 from .contact import BondedSet, polar_angle, sphere_centre
 from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, solve_state
 from .gel import Gel
+from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
 from .records import ContactSize, MarchResult, assemble
 from .steps import check_no_penetration, march_options, seed_state, seeded_contact, simpson
@@ -189,8 +190,9 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
     profile_nodes = nodes[gel.X[0, nodes] <= options.profile_radius]
     n_vertices = gel.mesh.p.shape[1]
     linear = LinearContext(gel, options.linear_solver)
-    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear,
-                    nodal_guard=True)
+    guard = Guard(gel.bulk, gel.surface_nodes, nodal=True, tip_rings=options.tip_rings)
+    solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear, guard=guard)
+    tip_seen = 0
     ns = max(options.unload_samples, 1)
 
     start = seed_state(gel, bonds, nodes[k], solve_kw)
@@ -215,13 +217,23 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
         k += group.size
         if phi > phi_max:
             break
+        gamma = gel.energy(state.x)
+        if options.tip_rings:
+            try:
+                check_size(sizes[-1].phi if sizes else None, phi, gamma, work)
+            except Inadmissible as err:
+                failure = (f"contact step {k - group.size} "
+                           f"(node at r = {gel.X[0, group[-1]]:.4g} R): {err}")
+                break
         pr = gel.positions(state.x, profile_nodes)
         sizes.append(ContactSize(
             phi=phi, a_over_R=bonds.offsets[-1][0], d_raw=state.delta,
-            Gamma=gel.energy(state.x), Gamma_work=work, load_delta=state.delta, load_P=0.0,
+            Gamma=gamma, Gamma_work=work, load_delta=state.delta, load_P=0.0,
             unload_delta=no_curve, unload_P=no_curve, tension_delta=no_curve,
             tension_P=no_curve, profile_r=pr[:, 0], profile_z=pr[:, 1],
-            newton_iterations=its, factorizations=n_fact))
+            newton_iterations=its, factorizations=n_fact,
+            tip_states=guard.tip_states - tip_seen))
+        tip_seen = guard.tip_states
         if on_size is not None:
             on_size(gel, state, sizes[-1])
         if progress is not None:

@@ -26,6 +26,11 @@ Gamma over mu R^3, loads over mu R^2)::
         phi, a_over_R, area, d_over_R, d_raw, d_noise, W_over_muR,
         W_over_sigma, Gamma, Gamma_work, G, G_noise, newton_iterations,
         factorizations              (n_sizes,)
+        tip_states                  (n_sizes,) how many of the states behind
+                                    each size were accepted with cells at
+                                    the contact line failing the fold guard
+                                    (SolverOptions.tip_rings; absent in
+                                    files written before it: zeros)
         load_delta, load_P          (n_sizes,)  loading curve
         unload_delta, unload_P      (n_sizes, k) unloading curves (k = 0: grown
                                     at zero load, no unloading)

@@ -1,0 +1,93 @@
+"""The guard's cell-by-cell check and the exemption of the contact line's cells."""
+
+import numpy as np
+import pytest
+
+from contactst.solver import MeshOptions, SolverOptions, run_march
+from contactst.solver.gel import Gel
+from contactst.solver.guard import ENERGY_TOLERANCE, Guard, Inadmissible, check_size
+
+
+@pytest.fixture(scope="module")
+def gel():
+    return Gel(0.0, MeshOptions(q=1.3, r_inner=0.01, domain_radius=10.0))
+
+
+def _folded_at(gel, node):
+    """A state with the cells holding surface node `node` turned inside
+    out (the node pushed far below its neighbours), every other cell
+    untouched."""
+    x = gel.reference_state()
+    x[gel.n_nodes + node] = -3.0
+    return x
+
+
+def _surface_node_near(gel, r):
+    nodes = gel.surface_nodes[gel.surface_nodes < gel.mesh.p.shape[1]]  # vertices
+    return int(nodes[np.argmin(np.abs(gel.X[0, nodes] - r))])
+
+
+def test_the_guard_refuses_an_inverted_cell_anywhere_without_the_exemption(gel):
+    node = _surface_node_near(gel, 0.5)
+    x = _folded_at(gel, node)
+    with pytest.raises(Inadmissible, match=r"^elements nearly inverted \(min J = "):
+        Guard(gel.bulk, gel.surface_nodes).check(x, np.array([node]))
+    with pytest.raises(Inadmissible, match="a cell is folded at a node"):
+        Guard(gel.bulk, gel.surface_nodes, nodal=True).check(x, np.array([node]))
+    Guard(gel.bulk, gel.surface_nodes, nodal=True).check(gel.reference_state(), np.array([node]))
+
+
+def test_cells_at_the_contact_line_are_exempt_and_counted(gel):
+    node = _surface_node_near(gel, 0.5)
+    inner = _surface_node_near(gel, 0.1)
+    x = _folded_at(gel, node)
+    guard = Guard(gel.bulk, gel.surface_nodes, nodal=True, tip_rings=1)
+    # the contact line is the bonded surface node farthest out
+    guard.check(x, np.array([inner, node]))
+    assert guard.tip_states == 1
+    tip = guard.tip_cells(node)
+    assert tip.sum() == np.any(gel.bulk.ub.element_dofs == node, axis=0).sum() > 0
+    # a contact line elsewhere does not excuse these cells
+    with pytest.raises(Inadmissible, match="outside the contact line's cells"):
+        guard.check(x, np.array([inner]))
+    assert guard.tip_states == 1
+
+
+def test_each_ring_adds_the_cells_around_the_last(gel):
+    node = _surface_node_near(gel, 0.5)
+    sizes = [Guard(gel.bulk, gel.surface_nodes, tip_rings=k).tip_cells(node) for k in (1, 2, 3)]
+    for small, big in zip(sizes, sizes[1:]):
+        assert np.all(big[small]) and big.sum() > small.sum()
+
+
+def test_a_size_is_refused_when_its_contact_line_falls_back_or_its_energy_balance_fails():
+    check_size(None, 0.3, 1.0, np.nan)            # nothing to compare: accepted
+    check_size(0.3, 0.31, 1.0, 1.0 + 0.5 * ENERGY_TOLERANCE)
+    with pytest.raises(Inadmissible, match="did not advance"):
+        check_size(2.45, -3.13, 1.0, 1.0)         # past the sphere's top, phi wraps round
+    with pytest.raises(Inadmissible, match="off the stored energy"):
+        check_size(0.3, 0.31, 1.0, 1.0 - 2 * ENERGY_TOLERANCE)
+
+
+def test_tip_rings_is_checked():
+    for bad in (-1, 1.5, 9):
+        with pytest.raises(ValueError, match="tip_rings"):
+            run_march(0.0, 10.0, SolverOptions(tip_rings=bad))
+
+
+def test_a_march_goes_on_past_the_fold_with_the_same_states_and_its_energy_balance():
+    """s = 0 on a coarse mesh: the guard alone stops the march where the cell
+    at the contact edge inverts; with the contact line's cells exempt it
+    goes on from the same states, and the work done still equals the
+    stored energy (eq 10) at every size where it is checked."""
+    mesh = MeshOptions(q=1.15)
+    guarded = run_march(0.0, 90.0, SolverOptions(mesh=mesh))
+    exempt = run_march(0.0, 90.0, SolverOptions(mesh=mesh, tip_rings=2, energy_check_every=1))
+    assert "elements nearly inverted" in guarded.failure
+    n = guarded.phi.size
+    assert exempt.phi.size > n and exempt.a_over_R[-1] > 0.95
+    np.testing.assert_array_equal(exempt.Gamma[:n], guarded.Gamma[:n])
+    np.testing.assert_array_equal(exempt.d_raw[:n], guarded.d_raw[:n])
+    assert not exempt.tip_states[:n].any() and exempt.tip_states[n:].all()
+    balance = np.abs(exempt.Gamma_work / exempt.Gamma - 1.0)
+    assert np.isfinite(balance[n:]).any() and np.nanmax(balance) < ENERGY_TOLERANCE
