@@ -12,7 +12,8 @@ on the table's mesh (fine zone to 3.5 R).  It records each march's reach,
 why it stopped, where the exemption was first needed, its energy balance,
 and W/(mu R) and d/R at fixed a/R (loading) or phi (rolling) on the three
 meshes: how far halving the cell moves them, and the order of convergence
-the three imply.  At s = 0 it also gives W against JKR's at a/R up to 1.
+the three imply; and a/R and d/R at fixed W/(mu R), which is what a query
+answers.  At s = 0 it also gives W against JKR's at a/R up to 1.
 """
 
 from __future__ import annotations
@@ -64,21 +65,26 @@ def march(growth: str, s: float, phi_max: float, q: float) -> dict:
 
 
 def _continuity(r, first: int | None) -> dict | None:
-    """The fits' node-to-node noise in G and d at the sizes around the first
-    tip-accepted one, against its median over the march: a jump in Gamma or
-    d where the criterion switches would show there."""
-    if first is None:
+    """The ln Gamma and ln d fits' rms noise (G_noise, d_noise: relative)
+    over the 7 sizes before the first tip-accepted one and over the 7 from
+    it: a jump in Gamma or d where the criterion switches would raise the
+    second.  `to_end` says whether the second window reaches the march's
+    last sizes, where the fits are one-sided and noisier anyway."""
+    if first is None or first < 7:
         return None
-    near = slice(max(first - 3, 0), first + 4)
-    return {"G_noise_near": float(np.nanmax(r.G_noise[near])),
-            "G_noise_median": float(np.nanmedian(r.G_noise)),
-            "d_noise_near": float(np.nanmax(r.d_noise[near])),
-            "d_noise_median": float(np.nanmedian(r.d_noise))}
+    before, after = slice(first - 7, first), slice(first, first + 7)
+    return {"sizes_after": int(r.phi.size - first), "to_end": bool(first + 7 >= r.phi.size - 3),
+            "G_noise_before": float(np.nanmax(r.G_noise[before])),
+            "G_noise_after": float(np.nanmax(r.G_noise[after])),
+            "d_noise_before": float(np.nanmax(r.d_noise[before])),
+            "d_noise_after": float(np.nanmax(r.d_noise[after]))}
 
 
 def _at(run: dict, key: str, x: float, by: str) -> float:
-    xs, ys = np.asarray(run["arrays"][by]), np.asarray(run["arrays"][key])
-    ok = np.isfinite(ys)
+    xs, ys = np.asarray(run["arrays"][by], float), np.asarray(run["arrays"][key], float)
+    ok = np.isfinite(ys) & np.isfinite(xs)
+    if by == "W_over_muR":  # G rises with the contact; its end fits may not
+        ok &= np.maximum.accumulate(np.where(ok, xs, -np.inf)) == xs
     if not ok.any() or x < xs[ok].min() or x > xs[ok].max():
         return float("nan")
     return float(PchipInterpolator(xs[ok], ys[ok])(x))
@@ -100,6 +106,12 @@ def compare(runs: list[dict]) -> dict:
             row[f"{name}_coarse_vs_fine"] = v[2] / v[0] - 1.0
             ratio = (v[2] - v[1]) / (v[1] - v[0]) if v[1] != v[0] else float("nan")
             row[f"{name}_order"] = float(np.log(ratio) / np.log(2.0)) if ratio > 0 else None
+        # What a query answers: a and d at the finest mesh's W there.
+        w = row["W"][0]
+        for key, name in (("a_over_R", "a"), ("d_over_R", "d")):
+            v = [_at(r, key, w, "W_over_muR") for r in runs]
+            row[f"{name}_at_W_default_vs_fine"] = v[1] / v[0] - 1.0
+            row[f"{name}_at_W_coarse_vs_fine"] = v[2] / v[0] - 1.0
         out.append(row)
     return {"growth": runs[0]["growth"], "s": runs[0]["s"], "probes": out}
 

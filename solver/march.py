@@ -64,10 +64,15 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
     check(options)
     if options.growth == "auto":
         rolling = s >= AUTO_ROLLING_FROM_S
-        # a march grown at zero load has no fixed-contact curves to pull
+        # A march grown at zero load has no fixed-contact curves to pull.
+        # Its contact line's cells stay under the guard: past the equator,
+        # states accepted without it converge neither with the mesh nor in
+        # their energy balance at s = 1 (benchmarks/tip_convergence.py),
+        # while the loading marches' do.
         chosen = replace(options, growth="rolling" if rolling else "loading",
                          record_every=1 if rolling else options.record_every,
-                         tension_samples=0 if rolling else options.tension_samples)
+                         tension_samples=0 if rolling else options.tension_samples,
+                         tip_rings=0 if rolling else options.tip_rings)
         result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
                            chosen, progress, on_size, thickness=thickness, poisson=poisson)
         result.options = result.options | {"growth": "auto"}

@@ -72,8 +72,9 @@ class SolverOptions:
         a node).  k > 0: the k layers of cells around the contact line are
         exempt, the nodal guard holds everywhere else (growth 'loading'
         too), and the march stops where its global checks fail instead
-        (guard.py).  Each size records how many of its
-        states needed the exemption (MarchResult.tip_states).
+        (guard.py).  Each size records how many of its states needed
+        the exemption (MarchResult.tip_states).  Growth 'auto' applies it
+        to its loading marches only.
     """
 
     mesh: MeshOptions = MeshOptions()

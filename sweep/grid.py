@@ -232,8 +232,9 @@ PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 
 PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
-# The published marches exempt the two layers of cells around the contact
-# line from the fold guard (solver/guard.py): benchmarks/tip_convergence.py.
+# The published loading marches (s < 2) exempt the two layers of cells
+# around the contact line from the fold guard (solver/guard.py; growth
+# 'auto' keeps the guard in its rolling marches): benchmarks/tip_convergence.py.
 PUBLISHED_TIP_RINGS = 2
 # The table under load: the published s grid, every march grown under load
 # (growth 'loading' at every s: only it makes the fixed-contact curves) with
@@ -277,9 +278,9 @@ def preset(name: str) -> SweepSpec:
                 equator; rolling from s = 2 up, which passes it) and the
                 fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
                 the contact line's reference radius reaches about 2 R),
-                with the contact line's cells exempt from the fold guard
-                (PUBLISHED_TIP_RINGS) and the marches stopped by their
-                global checks instead;
+                with the contact line's cells of the loading marches
+                exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
+                marches stopped by their global checks instead;
     thickness:  the published s values x h/R = 1, 2, 5, 20, 100 (layers on
                 a rigid base), held out the published held-out s x h/R =
                 1.5, 10, to the equator on the default mesh: the shipped
