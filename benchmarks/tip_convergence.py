@@ -50,7 +50,8 @@ def march(growth: str, s: float, phi_max: float, q: float) -> dict:
     first = int(np.argmax(tip)) if tip.any() else None
     energy = np.abs(r.Gamma_work / r.Gamma - 1.0)
     return {"growth": growth, "s": s, "q": q, "wall_s": wall, "sizes": int(r.phi.size),
-            "reach_phi_deg": float(np.degrees(r.phi[-1])), "reach_a_over_R": float(r.a_over_R.max()),
+            "reach_phi_deg": float(np.degrees(r.phi[-1])),
+            "reach_a_over_R": float(r.a_over_R.max()),
             "stop": r.failure or "reached phi_max (the next contact size lies past it)",
             "tip_sizes": int(tip.sum()),
             "tip_first_a_over_R": None if first is None else float(r.a_over_R[first]),
@@ -96,9 +97,9 @@ def compare(runs: list[dict]) -> dict:
     runs = sorted(runs, key=lambda r: r["q"])
     by, probes = ("a_over_R", A_PROBES) if runs[0]["growth"] == "loading" else \
         ("phi_deg", PHI_PROBES)
-    out = []
+    out = {}
     for x in probes:
-        row = {by: x}
+        row = out[f"{x:g}"] = {by: x}
         for key, name in (("W_over_muR", "W"), ("d_over_R", "d")):
             v = [_at(r, key, x, by) for r in runs]
             row[name] = v
@@ -112,18 +113,21 @@ def compare(runs: list[dict]) -> dict:
             v = [_at(r, key, w, "W_over_muR") for r in runs]
             row[f"{name}_at_W_default_vs_fine"] = v[1] / v[0] - 1.0
             row[f"{name}_at_W_coarse_vs_fine"] = v[2] / v[0] - 1.0
-        out.append(row)
     return {"growth": runs[0]["growth"], "s": runs[0]["s"], "probes": out}
 
 
 def jkr_departure(runs: list[dict]) -> list[dict]:
-    """W/(mu R) at s = 0 over JKR's at the same a/R, on each mesh."""
-    rows = []
+    """W/(mu R) at s = 0 over JKR's at the same a/R, and a/R over JKR's at
+    the same W/(mu R), on each mesh."""
+    rows = {}
     for a in (0.1, 0.2, 0.5, 0.7, 0.9, 0.95, 1.0):
         w_jkr = brentq(lambda w: float(jkr_contact_radius(w)) - a, 1e-9, 100.0)
-        rows.append({"a_over_R": a, "W_jkr": w_jkr,
-                     "W_over_jkr": {str(r["q"]): _at(r, "W_over_muR", a, "a_over_R") / w_jkr
-                                    for r in runs}})
+        w_fe = {f"{r['q']:g}": _at(r, "W_over_muR", a, "a_over_R") for r in runs}
+        # and in a at the FE's W: the contact JKR would give for that W
+        rows[f"{a:g}"] = {"a_over_R": a, "W_jkr": w_jkr,
+                          "W_over_jkr": {q: w / w_jkr for q, w in w_fe.items()},
+                          "a_over_jkr": {q: a / float(jkr_contact_radius(w)) if np.isfinite(w)
+                                         else None for q, w in w_fe.items()}}
     return rows
 
 
@@ -147,11 +151,14 @@ def main() -> None:
     jobs.sort(key=lambda j: j[3])  # the finest (slowest) first
     t0 = time.perf_counter()
     runs = Parallel(n_jobs=args.jobs)(delayed(march)(*j) for j in jobs)
+    # keyed by name, so the docs can name what they quote: "loading s=0 q=1.06"
     result = {"tip_rings": TIP_RINGS, "r_fine": R_FINE, "q": list(Q),
-              "wall_s": time.perf_counter() - t0, "marches": runs, "convergence": []}
+              "wall_s": time.perf_counter() - t0,
+              "marches": {f"{r['growth']} s={r['s']:g} q={r['q']:g}": r for r in runs},
+              "convergence": {}}
     for g, s, _ in MARCHES:
         group = [r for r in runs if r["growth"] == g and r["s"] == s]
-        result["convergence"].append(compare(group))
+        result["convergence"][f"{g} s={s:g}"] = compare(group)
         if g == "loading" and s == 0.0:
             result["jkr"] = jkr_departure(group)
     args.out.write_text(json.dumps(_finite(result), indent=1) + "\n")
@@ -159,8 +166,8 @@ def main() -> None:
         print(f"{r['growth']:8s} s={r['s']:<5g} q={r['q']}: {r['wall_s']:5.0f} s, "
               f"phi {r['reach_phi_deg']:6.1f} deg, a/R {r['reach_a_over_R']:.3f}, "
               f"tip sizes {r['tip_sizes']}, energy {r['energy_max']:.1e}: {r['stop']}")
-    for c in result["convergence"]:
-        for p in c["probes"]:
+    for c in result["convergence"].values():
+        for p in c["probes"].values():
             key = "a_over_R" if "a_over_R" in p else "phi_deg"
             print(f"{c['growth']:8s} s={c['s']:<5g} {key}={p[key]:<5g} "
                   f"W 1.06 vs 1.03 {p['W_default_vs_fine']:+.2%}, 1.12 vs 1.03 "

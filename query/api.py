@@ -175,7 +175,7 @@ class Table:
     0.0 100.0 13
     >>> r = t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
     >>> print(f"{r.d:.4g} m, {r.regime}")
-    2.128e-06 m, transition
+    2.127e-06 m, transition
     """
 
     def __init__(self, path: str | Path | None = None, *, on_build=None):
@@ -338,7 +338,7 @@ def query(W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
     >>> from contactst._query import query
     >>> r = query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
     >>> print(f"d = {r.d:.4g} m, a = {r.a:.4g} m, phi = {r.phi:.4g} deg")
-    d = 2.128e-06 m, a = 7.041e-06 m, phi = 44.75 deg
+    d = 2.127e-06 m, a = 7.037e-06 m, phi = 44.73 deg
     >>> r.regime, r.valid
     ('transition', True)
 

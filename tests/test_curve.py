@@ -107,9 +107,12 @@ def test_a_stored_march_reads_back_as_it_was_computed(load_table):
     import math
 
     stored = read_march(load_table, "marches/000_s=0")
-    # the sweep's march: the published preset's mesh at q = 1.15, to a/R = 0.3
+    from contactst._sweep.grid import PUBLISHED_TIP_RINGS
+
+    # the sweep's march: the published preset's options at q = 1.15, to a/R = 0.3
     live = run_march(0.0, math.degrees(math.asin(0.3)),
-                     SolverOptions(mesh=MeshOptions(q=1.15, r_fine=3.5), tension_samples=8))
+                     SolverOptions(mesh=MeshOptions(q=1.15, r_fine=3.5), tension_samples=8,
+                                   tip_rings=PUBLISHED_TIP_RINGS))
     assert stored.phi.size == live.phi.size
     for name in ("a_over_R", "G", "Gamma", "unload_delta", "unload_P", "tension_delta", "tension_P"):
         np.testing.assert_array_equal(getattr(stored, name), getattr(live, name), err_msg=name)

@@ -91,3 +91,10 @@ def test_a_march_goes_on_past_the_fold_with_the_same_states_and_its_energy_balan
     assert not exempt.tip_states[:n].any() and exempt.tip_states[n:].all()
     balance = np.abs(exempt.Gamma_work / exempt.Gamma - 1.0)
     assert np.isfinite(balance[n:]).any() and np.nanmax(balance) < ENERGY_TOLERANCE
+
+
+def test_growth_auto_exempts_the_contact_line_in_its_loading_marches_only():
+    mesh = MeshOptions(q=1.15)
+    for s, rings in ((0.5, 2), (2.0, 0)):
+        r = run_march(s, 10.0, SolverOptions(mesh=mesh, growth="auto", tip_rings=2))
+        assert r.options["tip_rings"] == rings and r.options["growth"] == "auto"

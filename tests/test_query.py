@@ -98,8 +98,12 @@ def test_contact_angle_of_held_out_solves(table, interp):
     d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
     inside = code == INSIDE
     phi = interp.contact_angle(held.W_over_muR[inside], held.s[inside], d[inside])
-    err = np.abs(phi / held.phi_deg[inside] - 1)
-    assert err.max() < 0.01, (err.max(), held.s[inside][err.argmax()])
+    # within 1%, or 1 deg where that is less strict (from 100 deg down: near
+    # the equator a = R sin phi barely moves with phi, and the largest
+    # loading contacts, 0.3 < s < 1, are answered within 0.5% in a and d
+    # but 0.9 deg in phi)
+    err = np.abs(phi - held.phi_deg[inside]) / np.maximum(0.01 * held.phi_deg[inside], 1.0)
+    assert err.max() < 1, (err.max(), held.s[inside][err.argmax()])
     np.testing.assert_allclose(np.sin(np.radians(phi)), a[inside], rtol=0.01)
 
 
@@ -307,23 +311,23 @@ def eq12_root(w, s):
 
 
 def test_extrapolation_where_elasticity_holds_the_sphere_answers_with_eq12():
-    """s = 0.1, W/(mu R) = 0.3 (W/sigma = 3, past the table's largest
+    """s = 0.1, W/(mu R) = 1 (W/sigma = 10, past the table's largest
     contact there): a liquid would engulf the sphere, but elasticity holds
-    it, and eq (12) has its root at d/R = 0.30, well short of 2."""
+    it, and eq (12) has its root at d/R = 0.74, well short of 2."""
     from contactst._query import query
 
-    r = query(W=0.3, sigma=0.1, mu=1.0, R=1.0, extrapolate=True)
+    r = query(W=1.0, sigma=0.1, mu=1.0, R=1.0, extrapolate=True)
     assert r.valid and r.extrapolated and "eqs (12)-(13)" in r.source
-    assert r.W_over_sigma == pytest.approx(3.0)
-    assert r.d_over_R == pytest.approx(eq12_root(0.3, 0.1), rel=1e-10)
+    assert r.W_over_sigma == pytest.approx(10.0)
+    assert r.d_over_R == pytest.approx(eq12_root(1.0, 0.1), rel=1e-10)
     assert 0 < r.a_over_R < 1 and r.d == pytest.approx(r.d_over_R * 1.0)
-    out = runner.invoke(app, ["query", "-W", "0.3", "--sigma", "0.1", "--mu", "1", "-R", "1",
+    out = runner.invoke(app, ["query", "-W", "1", "--sigma", "0.1", "--mu", "1", "-R", "1",
                               "--extrapolate", "--json"])
     assert out.exit_code == 0, out.output
     row = json.loads(out.output)
     assert "extrapolated" in row["source"] and row["d_over_R"] == pytest.approx(r.d_over_R)
     # without --extrapolate it is past the table's largest contact at s = 0.1
-    out = runner.invoke(app, ["query", "-W", "0.3", "--sigma", "0.1", "--mu", "1", "-R", "1"])
+    out = runner.invoke(app, ["query", "-W", "1", "--sigma", "0.1", "--mu", "1", "-R", "1"])
     assert out.exit_code == 1 and "beyond the largest computed" in out.output
 
 
@@ -377,7 +381,7 @@ def test_api_answers_like_the_command_line():
     row = json.loads(out.output)
     assert r.d == row["d"] and r.a == row["a"] and r.phi == row["phi_deg"]
     assert r.regime == row["regime"] == "transition" and r.source == str(shipped_table())
-    assert "d = 2.128e-06 m" in runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04",
+    assert "d = 2.127e-06 m" in runner.invoke(app, ["query", "-W", "0.05", "--sigma", "0.04",
                                                      "-E", "85e3", "-R", "10e-6"]).output
 
 
@@ -464,7 +468,7 @@ def test_table_exposes_its_marches_and_provenance(table):
     assert first.status in ("complete", "partial") and "solver_options" in first.attrs
     assert len(t.holdout) >= 5
     assert t.provenance["format"] == "contactst-sweep" and "git_commit" in t.provenance
-    assert t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6).d == pytest.approx(2.128e-6, rel=1e-3)
+    assert t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6).d == pytest.approx(2.127e-6, rel=1e-3)
     with pytest.raises(ValueError, match="does not exist"):
         Table("no-such-table.h5")
 
@@ -509,3 +513,20 @@ def test_grid_file_bytes_depend_only_on_the_grid(interp, tmp_path):
     cache.write_grid(b, interp.grid, "key")
     assert a.read_bytes() == b.read_bytes()
     assert cache.read_grid(a, "other key") is None and cache.read_grid(a, "key") is not None
+
+
+def test_a_small_bead_on_a_stiff_gel_with_strong_adhesion_is_answered_from_the_table(table):
+    """R = 10 um, W = 30 mN/m, sigma = 10 mN/m, E = 30 kPa: s = 0.1, W/(mu R)
+    = 0.3, a contact of a/R ~ 0.85, beyond where the contact edge's cell
+    folds.  Answered from the table (not extrapolated), and on the s = 0.1
+    march's own contact at that W."""
+    from contactst._query import query
+    from scipy.interpolate import PchipInterpolator
+
+    r = query(W=0.03, sigma=0.01, E=30e3, R=10e-6)
+    assert r.valid and not r.extrapolated and r.s == pytest.approx(0.1)
+    m = read_marches(table)
+    k = m.s == 0.1
+    for got, col in ((r.a_over_R, m.a_over_R), (r.d_over_R, m.d_over_R)):
+        assert got == pytest.approx(float(PchipInterpolator(m.W_over_muR[k], col[k])(0.3)),
+                                    rel=2e-3)

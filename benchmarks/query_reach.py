@@ -1,0 +1,111 @@
+"""The shipped table's reach, per march and as the query reads it, and its held-out errors.
+
+    python benchmarks/query_reach.py [--table FILE] [--out benchmarks/query-reach-result.json]
+
+For every march of the table: how far it reached (a/R, phi, W/sigma at its
+last size, why it stopped, how many sizes needed the contact line's cells
+exempt from the fold guard) and how far the query reads it (the rows of
+query.table.read_marches).  Then the query against the held-out marches
+(the table's /holdout group: s between the table's, on a mesh shifted by
+half a ring), off the growth seam and across it (a held-out s between a
+loading and a rolling march), and one bead: R = 10 um, W = 30 mN/m,
+sigma = 10 mN/m on a gel of E = 30 kPa (s = 0.1, W/(mu R) = 0.3).
+Seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from contactst._query import Table
+from contactst._query.cache import load_interpolant
+from contactst._query.interpolant import INSIDE
+from contactst._query.table import read_marches, shipped_table
+from contactst.solver.options import AUTO_ROLLING_FROM_S
+
+BEAD = {"W": 0.03, "sigma": 0.01, "E": 30e3, "R": 10e-6}  # SI
+
+
+def march_reach(table: Path) -> dict:
+    rows = read_marches(table)
+    out = {}
+    with h5py.File(table, "r") as f:
+        for label, g in f["marches"].items():
+            s = float(g.attrs["s"])
+            phi = np.degrees(g["phi"][()])
+            mine = rows.s == s
+            tip = g["tip_states"][()] if "tip_states" in g else np.zeros(phi.size, int)
+            out[f"{s:g}"] = {
+                "label": label, "status": str(g.attrs["status"]),
+                "stop": str(g.attrs["failure"]),
+                "sizes": int(phi.size), "tip_sizes": int(np.sum(tip > 0)),
+                "a_over_R": float(g["a_over_R"][()].max()), "phi_deg": float(phi[-1]),
+                "W_over_sigma": float(g["W_over_sigma"][-1]),
+                "query_rows": int(mine.sum()),
+                "query_a_over_R": float(rows.a_over_R[mine].max()),
+                "query_phi_deg": float(rows.phi_deg[mine].max())}
+    return out
+
+
+def held_out(table: Path) -> dict:
+    interp = load_interpolant(table)
+    held = read_marches(table, "holdout")
+    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
+    inside = code == INSIDE
+    t = interp.grid.march_s
+    j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
+    seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
+    err_d, err_a = np.abs(d / held.d_over_R - 1), np.abs(a / held.a_over_R - 1)
+    out = {"rows": int(held.s.size), "answered": int(inside.sum())}
+    for name, part in (("off_seam", ~seam), ("seam", seam)):
+        k = inside & part
+        i = np.argmax(np.where(k, err_d, -1))
+        out[name] = {"rows": int(k.sum()), "max_err_d": float(err_d[k].max()),
+                     "max_err_a": float(err_a[k].max()),
+                     "median_err_d": float(np.median(err_d[k])),
+                     "median_err_a": float(np.median(err_a[k])),
+                     "worst_d_s": float(held.s[i]), "worst_d_phi_deg": float(held.phi_deg[i])}
+    past = inside & ~seam & (held.phi_deg > 90)
+    out["past_equator"] = {"rows": int(past.sum()), "max_err_d": float(err_d[past].max()),
+                           "max_err_a": float(err_a[past].max()),
+                           "largest_phi_deg": float(held.phi_deg[past].max())}
+    return out
+
+
+def bead(table: Path) -> dict:
+    r = Table(table).query(BEAD["W"], BEAD["sigma"], BEAD["R"], E=BEAD["E"])
+    mu = BEAD["E"] / 3
+    return BEAD | {"s": BEAD["sigma"] / (mu * BEAD["R"]),
+                   "W_over_muR": BEAD["W"] / (mu * BEAD["R"]),
+                   "d_over_R": float(r.d_over_R), "a_over_R": float(r.a_over_R),
+                   "phi_deg": float(r.phi)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--table", type=Path, default=None)
+    ap.add_argument("--out", type=Path, default=Path("benchmarks/query-reach-result.json"))
+    args = ap.parse_args()
+    table = args.table or shipped_table()
+    res = {"table": str(table), "reach": march_reach(table), "held_out": held_out(table),
+           "bead": bead(table)}
+    args.out.write_text(json.dumps(res, indent=1) + "\n")
+    for s, r in res["reach"].items():
+        print(f"s = {s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
+              f"({r['tip_sizes']} sizes tip-accepted); query to phi {r['query_phi_deg']:.1f} deg")
+    h = res["held_out"]
+    print(f"held out: off the seam d {h['off_seam']['max_err_d']:.2%}, a "
+          f"{h['off_seam']['max_err_a']:.2%}; across it d {h['seam']['max_err_d']:.2%}, "
+          f"a {h['seam']['max_err_a']:.2%}")
+    b = res["bead"]
+    print(f"bead: s = {b['s']:.3g}, W/(mu R) = {b['W_over_muR']:.3g}: d/R {b['d_over_R']:.4f}, "
+          f"a/R {b['a_over_R']:.4f}")
+
+
+if __name__ == "__main__":
+    main()
