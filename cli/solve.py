@@ -36,6 +36,12 @@ def solve(
     poisson: Annotated[float, typer.Option(
         "--poisson", help="The gel's small-strain Poisson's ratio, 0 <= nu <= 0.5 "
                           "(0.5: incompressible, the default).")] = 0.5,
+    tip_rings: Annotated[int, typer.Option(
+        "--tip-rings", min=0,
+        help="Layers of cells around the contact line exempt from the fold guard (the field "
+             "there is singular); the march then stops on its global checks instead (the "
+             "contact line advancing, the energy balance within 0.2%). The shipped table's "
+             "loading marches use 2; growth 'auto' applies it below s = 2 only.")] = 0,
     save_states: Annotated[Optional[Path], typer.Option(
         "--save-states", help="Write the deformed mesh of every contact size into this "
                               "directory (displacement, pressure, J, surface stretch; "
@@ -60,7 +66,7 @@ def solve(
     progress = _progress_printer() if sys.stderr.isatty() and not quiet else None
     try:
         result = contactst.solve(s, phi_max, growth=growth.value, mesh_ratio=q,
-                                 thickness=thickness, poisson=poisson,
+                                 thickness=thickness, poisson=poisson, tip_rings=tip_rings,
                                  save_states=save_states, state_format=state_format.value,
                                  progress=progress)
     except (ValueError, ConvergenceError, OSError) as err:

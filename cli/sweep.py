@@ -55,6 +55,11 @@ def sweep(
         "--tension-samples", min=0,
         help="Also pull each contact size's fixed-contact curve into tension at this many "
              "states (growth loading; 8 for force curves: contactst curve --table).")] = None,
+    tip_rings: Annotated[Optional[int], typer.Option(
+        "--tip-rings", min=0,
+        help="Layers of cells around the contact line exempt from the fold guard "
+             "(growth loading, and auto below s = 2); default: the preset's (2 in "
+             "'published').")] = None,
     jobs: Annotated[int, typer.Option("--jobs", "-j",
                                       help="Worker processes (-1: all cores).")] = -1,
     backend: Annotated[Backend, typer.Option(
@@ -84,7 +89,8 @@ def sweep(
                           phi_max_deg=phi_max, growth=None if growth is None else growth.value,
                           mesh_ratio=q, tension_samples=tension_samples,
                           thickness=parse_s_values(thickness) if thickness else None,
-                          poisson=parse_s_values(poisson) if poisson else None)
+                          poisson=parse_s_values(poisson) if poisson else None,
+                          tip_rings=tip_rings)
         if jobs == 0 or jobs < -1:
             raise ValueError(f"--jobs must be a positive number or -1 (all cores), got {jobs}")
         if backend is Backend.dask and not scheduler:

@@ -21,7 +21,8 @@ from contactst.solver.states import StateWriter
 
 def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = None,
           mesh_ratio: float | None = None, thickness: float | None = None,
-          poisson: float = 0.5, options: SolverOptions | None = None,
+          poisson: float = 0.5, tip_rings: int | None = None,
+          options: SolverOptions | None = None,
           save_states: str | Path | None = None, state_format: str = "vtu",
           progress: Callable[[float, float], None] | None = None) -> MarchResult:
     """Grow the contact for one s = sigma/(mu R) and return every contact size.
@@ -49,8 +50,13 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
     poisson : float, default 0.5
         The gel's small-strain Poisson's ratio, in [0, 0.5] (0.5:
         incompressible).
+    tip_rings : int, optional
+        Layers of cells around the contact line exempt from the fold guard
+        (SolverOptions.tip_rings; 2 in the shipped table's loading marches;
+        default 0, none).
     options : SolverOptions, optional
-        All options at once; `growth` and `mesh_ratio` then override theirs.
+        All options at once; `growth`, `mesh_ratio` and `tip_rings` then
+        override theirs.
     save_states : path, optional
         A directory to write the deformed mesh of every contact size into
         (one file each, and a ParaView collection states.pvd).
@@ -91,6 +97,8 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
         opts = replace(opts, growth=growth)
     if mesh_ratio is not None:
         opts = replace(opts, mesh=replace(opts.mesh, q=float(mesh_ratio)))
+    if tip_rings is not None:
+        opts = replace(opts, tip_rings=tip_rings)
     writer = StateWriter(save_states, state_format) if save_states is not None else None
     return run_march(float(s), float(phi_max_deg), opts, progress=progress, on_size=writer,
                      thickness=None if thickness is None else float(thickness),
@@ -102,7 +110,8 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
                phi_max_deg: float | None = None, growth: str | None = None,
                mesh_ratio: float | None = None, tension_samples: int | None = None,
                thickness: Iterable[float] | None = None,
-               poisson: Iterable[float] | None = None) -> SweepSpec:
+               poisson: Iterable[float] | None = None,
+               tip_rings: int | None = None) -> SweepSpec:
     """The grid and settings of a sweep: a preset with the given choices put in
     (the arguments of `sweep`).  An explicit `s` is the caller's own grid:
     the preset's held-out marches do not carry over.  `thickness` (h/R of
@@ -126,6 +135,8 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
     if tension_samples is not None:
         # the fixed-contact curves for equilibria under load (solver/under_load.py)
         spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
+    if tip_rings is not None:
+        spec = replace(spec, solver=replace(spec.solver, tip_rings=tip_rings))
     return spec
 
 
@@ -134,7 +145,7 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
           phi_max_deg: float | None = None, growth: str | None = None,
           mesh_ratio: float | None = None, tension_samples: int | None = None,
           thickness: Iterable[float] | None = None, poisson: Iterable[float] | None = None,
-          spec: SweepSpec | None = None, jobs: int = -1,
+          tip_rings: int | None = None, spec: SweepSpec | None = None, jobs: int = -1,
           backend: str = "loky", scheduler: str | None = None, overwrite: bool = False,
           on_start: Callable[[int, int], None] | None = None,
           on_record: Callable[[dict], None] | None = None) -> SweepSummary:
@@ -167,6 +178,9 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
         h/R of a gel layer on a rigid base (inf: the half-space), or the
         Poisson's ratio: a further dimension of the grid, every combination
         with s.
+    tip_rings : int, optional
+        Layers of cells around the contact line exempt from the fold guard
+        (SolverOptions.tip_rings), instead of the preset's.
     spec : SweepSpec, optional
         The whole grid at once (sweep_spec), instead of the arguments above.
     jobs : int
@@ -199,7 +213,8 @@ def sweep(output: str | Path, *, preset: str = "quick", s: Iterable[float] | Non
     if spec is None:
         spec = sweep_spec(preset, s=s, holdout_s=holdout_s, a_max=a_max,
                           phi_max_deg=phi_max_deg, growth=growth, mesh_ratio=mesh_ratio,
-                          tension_samples=tension_samples, thickness=thickness, poisson=poisson)
+                          tension_samples=tension_samples, thickness=thickness, poisson=poisson,
+                          tip_rings=tip_rings)
     if backend not in ("loky", "dask"):
         raise ValueError(f"backend must be 'loky' or 'dask', got {backend!r}")
     if backend == "dask" and not scheduler:

@@ -98,3 +98,36 @@ def test_growth_auto_exempts_the_contact_line_in_its_loading_marches_only():
     for s, rings in ((0.5, 2), (2.0, 0)):
         r = run_march(s, 10.0, SolverOptions(mesh=mesh, growth="auto", tip_rings=2))
         assert r.options["tip_rings"] == rings and r.options["growth"] == "auto"
+
+
+def test_tip_rings_from_the_command_line_and_the_python_api(tmp_path):
+    """`contactst solve --tip-rings` and `contactst.solve(tip_rings=)` run the
+    exempt march, and `contactst sweep --tip-rings` stores its options and
+    tip_states."""
+    import json
+
+    import h5py
+    from typer.testing import CliRunner
+
+    import contactst
+    from contactst.cli.main import app
+
+    runner = CliRunner()
+    out = runner.invoke(app, ["solve", "--s", "0", "--phi-max", "90", "--mesh-ratio", "1.15",
+                              "--tip-rings", "2", "--json", "--quiet"])
+    assert out.exit_code == 0, out.output
+    rows = [json.loads(line) for line in out.output.splitlines() if line.startswith("{")]
+    assert rows[-1]["a_over_R"] > 0.95
+    r = contactst.solve(0.0, 90.0, mesh_ratio=1.15, tip_rings=2)
+    assert r.tip_states.any() and r.a_over_R[-1] == pytest.approx(rows[-1]["a_over_R"])
+    with pytest.raises(ValueError, match="tip_rings"):
+        contactst.solve(0.0, 10.0, mesh_ratio=1.15, tip_rings=7)
+    path = tmp_path / "t.h5"
+    res = runner.invoke(app, ["sweep", "--s", "0", "--a-max", "0.3", "--mesh-ratio", "1.3",
+                              "--growth", "loading", "--tip-rings", "1", "-o", str(path),
+                              "--quiet", "--jobs", "1"])
+    assert res.exit_code == 0, res.output
+    with h5py.File(path) as f:
+        g = f["marches/000_s=0"]
+        assert json.loads(g.attrs["solver_options"])["tip_rings"] == 1
+        assert g["tip_states"].shape == g["phi"].shape
