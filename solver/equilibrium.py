@@ -41,10 +41,6 @@ class ConvergenceError(RuntimeError):
     pass
 
 
-class InadmissibleState(ConvergenceError):
-    """Newton converged, to a state the guard refuses (guard.py)."""
-
-
 class _MarchPattern:
     """The bordered tangent of every bonded set of a march in one sparsity
     pattern, so that the direct solver's symbolic analysis is done once.
@@ -356,7 +352,7 @@ def solve_state(gel: Gel, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
             try:
                 (guard or Guard(gel.bulk, gel.surface_nodes)).check(x, bonds.nodes)
             except Inadmissible as err:
-                raise InadmissibleState(str(err)) from None
+                raise ConvergenceError(str(err)) from None
             return State(x=x, delta=float(y[-1]), load=float(P), iterations=it,
                          factorizations=n_fact, lu=lu, residual=R)
         fresh = False

@@ -51,8 +51,7 @@ import time
 import numpy as np
 
 from .contact import BondedSet, polar_angle, sphere_centre
-from .equilibrium import (BorderedLU, ConvergenceError, InadmissibleState, LinearContext, State,
-                          solve_state)
+from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, solve_state
 from .gel import Gel
 from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
@@ -164,11 +163,6 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
                 x_guess, d_guess = predict(state, lu, t_now, t_try)
                 st = solve_state(gel, bonds, x_guess, d_guess, mode="load", load=0.0, lu=lu,
                                  **(solve_kw if t_try == 1.0 else interior_kw))
-            except InadmissibleState:
-                # The state at t is fixed by the offsets at t (the chord
-                # path), not by the step that led there: a smaller step
-                # would converge to the same refused state.
-                raise
             except ConvergenceError:
                 halvings += 1
                 if halvings > max_halvings:
