@@ -6,6 +6,8 @@ fit; ``contactst/__init__.py`` re-exports both.
 
 from __future__ import annotations
 
+import operator
+
 from dataclasses import replace
 from pathlib import Path
 from typing import Callable, Iterable
@@ -98,7 +100,7 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
     if mesh_ratio is not None:
         opts = replace(opts, mesh=replace(opts.mesh, q=float(mesh_ratio)))
     if tip_rings is not None:
-        opts = replace(opts, tip_rings=tip_rings)
+        opts = replace(opts, tip_rings=operator.index(tip_rings))
     writer = StateWriter(save_states, state_format) if save_states is not None else None
     return run_march(float(s), float(phi_max_deg), opts, progress=progress, on_size=writer,
                      thickness=None if thickness is None else float(thickness),
@@ -136,7 +138,11 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
         # the fixed-contact curves for equilibria under load (solver/under_load.py)
         spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
     if tip_rings is not None:
-        spec = replace(spec, solver=replace(spec.solver, tip_rings=tip_rings))
+        spec = replace(spec, solver=replace(spec.solver, tip_rings=operator.index(tip_rings)))
+    elif growth == "rolling" and spec.solver.tip_rings:
+        # a preset's exemption is its loading marches' (growth 'auto' drops
+        # it in rolling ones): not carried over to a sweep grown by rolling
+        spec = replace(spec, solver=replace(spec.solver, tip_rings=0))
     return spec
 
 

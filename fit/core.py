@@ -227,7 +227,8 @@ def fit_beads(beads: Beads, surface: Surface, prior_W=PRIOR, prior_sigma=PRIOR,
     status, statement = {}, {}
     for i, k in enumerate(PARAMS):
         status[k], statement[k] = identifiability(k, np.exp(best[i]), ci_ln[k], profile[k],
-                                                   lb[i], ub[i], level)
+                                                   lb[i], ub[i], level,
+                                                   wald=ci_method == "jacobian")
     starts_agree, note = _compare_starts(starts, ssr)
     notes = []
     if obs.weighted and chi2_p < 0.01:

@@ -86,19 +86,20 @@ def profile_set(i, best, fun, ssr, threshold, lb, ub, se):
     return lo, hi, reach_lo, reach_hi
 
 
-def identifiability(name, value, ci_ln, prof, lb, ub, level):
-    """'constrained' or a one-sided / no bound, and the sentence saying so."""
+def identifiability(name, value, ci_ln, prof, lb, ub, level, wald=True):
+    """'constrained' or a one-sided / no bound, and the sentence saying so
+    (`wald`: ci_ln is the Jacobian's interval, not a bootstrap's)."""
     sym = "sigma" if name == "sigma" else "W"
     lo_p, hi_p, at_lo, at_hi = prof
     span_ci = np.exp(ci_ln[1] - ci_ln[0])
     span_p = np.exp(hi_p - lo_p)
     ci_at_lo, ci_at_hi = ci_ln[0] <= lb + 1e-9, ci_ln[1] >= ub - 1e-9
-    if ci_at_lo and ci_at_hi and at_lo != at_hi:
-        # The Jacobian's (or bootstrap's) interval reaches both bounds while
-        # the profile reaches one: at a prior bound the quadratic
-        # approximation fails (sigma -> 0: the residuals barely move with
-        # ln sigma), and the profile, which re-optimises, says which side
-        # the data bound.
+    if wald and ci_at_lo and ci_at_hi and at_lo != at_hi:
+        # The Jacobian's interval reaches both bounds while the profile
+        # reaches one: at a prior bound the quadratic approximation fails
+        # (sigma -> 0: the residuals barely move with ln sigma), and the
+        # profile, which re-optimises, says which side the data bound.  (A
+        # bootstrap reaching both bounds is evidence of its own.)
         ci_at_lo, ci_at_hi = at_lo, at_hi
     pct = f"{100 * level:g}%"
     mN = lambda v: f"{v * 1e3:.3g} mN/m"  # noqa: E731

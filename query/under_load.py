@@ -247,7 +247,7 @@ def _read(path: Path, label: str):
                                             "profiles_z")]
     with h5py.File(path, "r") as f:
         g = f[label]
-        data = {k: g[k][()] for k in names if k in g}
+        data = {k: g[k][()] for k in names if k in g or k != "tip_states"}
         s = float(g.attrs["s"])
     n = data["phi"].shape[0]
     return MarchResult(s=s, n_dofs=0, options={}, wall_time=0.0, failure=None,

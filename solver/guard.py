@@ -43,10 +43,17 @@ def check_size(phi_last: float | None, phi: float, gamma: float, gamma_work: flo
     show that the march has stopped converging: its contact line is not
     ahead of the last one, or the work that made it is not its stored
     energy (where that was checked: Gamma_work finite)."""
+    if not 0.0 < phi < np.pi:
+        raise Inadmissible(f"the contact line left the sphere's side (phi = "
+                           f"{np.degrees(phi):.1f} deg: its node crossed the axis)")
     if phi_last is not None and not phi > phi_last:
         raise Inadmissible(f"the contact line did not advance (phi = {np.degrees(phi):.1f} deg "
                            f"after {np.degrees(phi_last):.1f} deg)")
-    if np.isfinite(gamma_work) and abs(gamma_work / gamma - 1.0) > ENERGY_TOLERANCE:
+    if not np.isfinite(gamma_work):
+        return
+    if not (np.isfinite(gamma) and gamma > 0.0):
+        raise Inadmissible(f"the stored energy is {gamma:.3g}, not a positive number")
+    if abs(gamma_work / gamma - 1.0) > ENERGY_TOLERANCE:
         raise Inadmissible(f"the work done is {gamma_work / gamma - 1.0:+.2%} off the stored "
                            f"energy (more than {ENERGY_TOLERANCE:.1%})")
 
@@ -73,6 +80,7 @@ class Guard:
         self.tip_states = 0  # states accepted with cells at the contact line failing the guard
         self._surface = np.zeros(bulk.n_nodes, dtype=bool)
         self._surface[surface_nodes] = True
+        self._surface_order = np.asarray(surface_nodes)  # vertex, mid-side, vertex, ...
         self._cells = bulk.ub.element_dofs          # (6, E) P2 nodes of each cell
         self._vertices = bulk.ub.mesh.t             # (3, E)
         self._tip_key = None
@@ -80,10 +88,16 @@ class Guard:
 
     def tip_cells(self, contact_node: int) -> np.ndarray:
         """Mask (E,) of the cells within tip_rings layers of `contact_node`:
-        the cells that hold it, then those sharing a vertex with them, and
-        so on."""
+        the cells that hold it (for a mid-side node, those that hold either
+        end of its surface edge, so that a ring is the same whether the
+        contact line sits on a vertex or between two), then those sharing a
+        vertex with them, and so on."""
         if self._tip_key != contact_node:
-            tip = np.any(self._cells == contact_node, axis=0)
+            ends = [contact_node]
+            if contact_node >= self._vertices.max() + 1:   # P2 numbering: vertices first
+                k = int(np.nonzero(self._surface_order == contact_node)[0][0])
+                ends = self._surface_order[[k - 1, k + 1]]
+            tip = np.any(np.isin(self._cells, ends), axis=0)
             for _ in range(self.tip_rings - 1):
                 verts = np.unique(self._vertices[:, tip])
                 tip = np.any(np.isin(self._vertices, verts), axis=0)

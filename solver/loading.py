@@ -59,6 +59,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
     # no cell may fold, even at a node.
     guard = Guard(gel.bulk, gel.surface_nodes, nodal=options.tip_rings > 0,
                   tip_rings=options.tip_rings)
+    strict = Guard(gel.bulk, gel.surface_nodes)  # the fixed-contact curves in tension
     solve_kw = dict(xtol=options.xtol, max_iter=options.max_newton, linear=linear, guard=guard)
     tip_seen = 0
 
@@ -103,10 +104,21 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
                 prev = here
                 k += 1
                 continue
+            # A size with states accepted at the contact line is judged by its
+            # energy balance, so its unloading work is always computed.
             check = (len(sizes) % options.energy_check_every == 0
-                     or options.tension_samples > 0)
+                     or options.tension_samples > 0 or guard.tip_states > tip_seen)
+            before = guard.tip_states
             unloaded, deltas, loads, w_unload, its, n_fact = _unloading_curve(
                 gel, bonds, here, options.unload_samples, check, solve_kw)
+            if not check and guard.tip_states > before:
+                # The unloading itself needed it: unload again with the work
+                # sampled (the same states again, counted once).
+                again = guard.tip_states - before
+                unloaded, deltas, loads, w_unload, more_its, more_fact = _unloading_curve(
+                    gel, bonds, here, options.unload_samples, True, solve_kw)
+                guard.tip_states -= again
+                its, n_fact = its + more_its, n_fact + more_fact
             check_no_penetration(gel, unloaded, nodes[k + 1:])
             # How deep a contact can be pulled only falls as it grows (its edge
             # cell inverts sooner), so a size tries only as deep as the last
@@ -115,9 +127,11 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             # one).  Every TENSION_RETRY_EVERY sizes one sample more is tried,
             # so a reach cut short by one hard solve is not lost for good.
             retry = len(sizes) % TENSION_RETRY_EVERY == 0
+            # The pulled states are not judged by an energy balance: they keep
+            # the guard at the contact line (where the gel necks, the curve ends).
             t_delta, t_P, t_its, t_fact = _tension_curve(
                 gel, bonds, unloaded, loaded.delta - unloaded.delta, options.tension_samples,
-                solve_kw, tension_reach + retry)
+                solve_kw | {"guard": strict}, tension_reach + retry)
             tension_reach = int(np.sum(np.isfinite(t_P)))
             its += t_its
             n_fact += t_fact

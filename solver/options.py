@@ -153,7 +153,8 @@ def check(options: SolverOptions) -> None:
     if options.tension_samples and options.growth == "rolling":
         raise ValueError("tension_samples applies to growth 'loading' (the contact made under "
                          "load) only")
-    if not (isinstance(options.tip_rings, int) and 0 <= options.tip_rings <= MAX_TIP_RINGS):
+    if not (isinstance(options.tip_rings, int) and not isinstance(options.tip_rings, bool)
+            and 0 <= options.tip_rings <= MAX_TIP_RINGS):
         raise ValueError(f"tip_rings must be an integer in [0, {MAX_TIP_RINGS}], "
                          f"got {options.tip_rings!r}")
     if options.a_seed >= 0.5:

@@ -60,17 +60,35 @@ def test_each_ring_adds_the_cells_around_the_last(gel):
         assert np.all(big[small]) and big.sum() > small.sum()
 
 
+def test_a_contact_line_between_two_vertices_exempts_the_cells_of_both(gel):
+    """A mid-side contact node: its ring holds every cell at either end of its
+    surface edge, so no fewer cells than a vertex's."""
+    k = int(np.nonzero(gel.surface_nodes == _surface_node_near(gel, 0.5))[0][0])
+    vertex, mid, nxt = (int(n) for n in gel.surface_nodes[k:k + 3])
+    assert mid >= gel.mesh.p.shape[1] > max(vertex, nxt)
+    guard = Guard(gel.bulk, gel.surface_nodes, tip_rings=1)
+    ring = guard.tip_cells(mid)
+    for end in (vertex, nxt):
+        holds = np.any(gel.bulk.ub.element_dofs == end, axis=0)
+        assert np.all(ring[holds])
+
+
 def test_a_size_is_refused_when_its_contact_line_falls_back_or_its_energy_balance_fails():
     check_size(None, 0.3, 1.0, np.nan)            # nothing to compare: accepted
     check_size(0.3, 0.31, 1.0, 1.0 + 0.5 * ENERGY_TOLERANCE)
+    with pytest.raises(Inadmissible, match="crossed the axis"):
+        check_size(2.6, -2.7, 1.0, 1.0)           # the contact node past the sphere's top
+    for gamma in (0.0, np.nan):
+        with pytest.raises(Inadmissible, match="stored energy"):
+            check_size(0.3, 0.31, gamma, 1.0)
     with pytest.raises(Inadmissible, match="did not advance"):
-        check_size(2.45, -3.13, 1.0, 1.0)         # past the sphere's top, phi wraps round
+        check_size(2.45, 2.40, 1.0, 1.0)
     with pytest.raises(Inadmissible, match="off the stored energy"):
         check_size(0.3, 0.31, 1.0, 1.0 - 2 * ENERGY_TOLERANCE)
 
 
 def test_tip_rings_is_checked():
-    for bad in (-1, 1.5, 9):
+    for bad in (-1, 1.5, 9, True):
         with pytest.raises(ValueError, match="tip_rings"):
             run_march(0.0, 10.0, SolverOptions(tip_rings=bad))
 
@@ -131,3 +149,12 @@ def test_tip_rings_from_the_command_line_and_the_python_api(tmp_path):
         g = f["marches/000_s=0"]
         assert json.loads(g.attrs["solver_options"])["tip_rings"] == 1
         assert g["tip_states"].shape == g["phi"].shape
+
+
+def test_a_sweep_grown_by_rolling_does_not_take_the_presets_exemption():
+    from contactst._api import sweep_spec
+
+    assert sweep_spec("published").solver.tip_rings == 2
+    assert sweep_spec("published", growth="rolling").solver.tip_rings == 0
+    assert sweep_spec("published", growth="rolling", tip_rings=1).solver.tip_rings == 1
+    assert sweep_spec("published", growth="loading", phi_max_deg=90).solver.tip_rings == 2
