@@ -40,10 +40,14 @@ def march_reach(table: Path) -> dict:
             phi = np.degrees(g["phi"][()])
             mine = rows.s == s
             tip = g["tip_states"][()] if "tip_states" in g else np.zeros(phi.size, int)
+            balance = np.abs(g["Gamma_work"][()] / g["Gamma"][()] - 1)[tip > 0]
             out[f"{s:g}"] = {
                 "label": label, "status": str(g.attrs["status"]),
                 "stop": str(g.attrs["failure"]),
                 "sizes": int(phi.size), "tip_sizes": int(np.sum(tip > 0)),
+                "tip_sizes_checked": int(np.isfinite(balance).sum()),
+                "tip_energy_max": float(np.nanmax(balance)) if np.isfinite(balance).any()
+                else None,
                 "a_over_R": float(g["a_over_R"][()].max()), "phi_deg": float(phi[-1]),
                 "W_over_sigma": float(g["W_over_sigma"][-1]),
                 "query_rows": int(mine.sum()),
@@ -92,8 +96,13 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("benchmarks/query-reach-result.json"))
     args = ap.parse_args()
     table = args.table or shipped_table()
-    res = {"table": str(table), "reach": march_reach(table), "held_out": held_out(table),
-           "bead": bead(table)}
+    reach = march_reach(table)
+    checked = [r["tip_energy_max"] for r in reach.values() if r["tip_energy_max"] is not None]
+    res = {"table": str(table), "reach": reach,
+           "tip_sizes": sum(r["tip_sizes"] for r in reach.values()),
+           "tip_sizes_checked": sum(r["tip_sizes_checked"] for r in reach.values()),
+           "tip_energy_max": max(checked) if checked else None,
+           "held_out": held_out(table), "bead": bead(table)}
     args.out.write_text(json.dumps(res, indent=1) + "\n")
     for s, r in res["reach"].items():
         print(f"s = {s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "

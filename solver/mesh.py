@@ -45,7 +45,7 @@ class MeshOptions:
               at r = grade_start to q_outer at r = grade_end.  Why: at
               s = 0 the strain in the cell at the contact edge grows like
               K/sqrt(h) ~ a^(3/2)/sqrt((q - 1) a), and that cell's inversion
-              ends the march (at a/R = 0.59 for q = 1.06); larger cells
+              ends the march under the guard (SolverOptions.tip_rings = 0); larger cells
               where the contact is large reach further, and a smooth
               change of q keeps G smooth.  q_outer < q refines instead:
               past the equator the contact line's reference radius grows

@@ -189,8 +189,8 @@ def test_coverage_of_the_95_percent_intervals_over_40_seeds(interp, surface):
 
 def test_jkr_edge_sigma_zero_gives_an_upper_bound(interp, surface):
     """sigma = 0 (JKR): the fit reaches the prior's lower bound and reports
-    only an upper bound on sigma, and W within 5%.  Today's table answers 7
-    of the 10 beads at s = 0 (a/R <= 0.59)."""
+    only an upper bound on sigma, and W within 5%.  The table answers all
+    10 beads at s = 0 (a/R up to 0.71)."""
     beads, _ = beads_for(interp, 500e3, sigma=0.0, seed=3)
     assert len(beads) >= 7
     r = fit_beads(beads, surface)

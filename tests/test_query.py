@@ -98,11 +98,12 @@ def test_contact_angle_of_held_out_solves(table, interp):
     d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
     inside = code == INSIDE
     phi = interp.contact_angle(held.W_over_muR[inside], held.s[inside], d[inside])
-    # within 1%, or 1 deg where that is less strict (from 100 deg down: near
-    # the equator a = R sin phi barely moves with phi, and the largest
-    # loading contacts, 0.3 < s < 1, are answered within 0.5% in a and d
-    # but 0.9 deg in phi)
-    err = np.abs(phi - held.phi_deg[inside]) / np.maximum(0.01 * held.phi_deg[inside], 1.0)
+    # within 1%, and near the equator (60-100 deg) within 1 deg: there
+    # a = R sin phi barely moves with phi, and the largest loading contacts,
+    # 0.3 < s < 1, are answered within 0.5% in a and d but 0.9 deg in phi
+    ref = held.phi_deg[inside]
+    near = (ref > 60) & (ref < 100)
+    err = np.abs(phi - ref) / np.where(near, np.maximum(0.01 * ref, 1.0), 0.01 * ref)
     assert err.max() < 1, (err.max(), held.s[inside][err.argmax()])
     np.testing.assert_allclose(np.sin(np.radians(phi)), a[inside], rtol=0.01)
 
