@@ -91,6 +91,12 @@ def solve(
             typer.echo(f"{r['phi_deg']:9.3f} {r['a_over_R']:9.5f} {r['d_over_R']:10.4e} "
                        f"{r['W_over_muR']:11.5e} {ws:>10} {r['Gamma']:11.4e} "
                        f"{r['newton_iterations']:6d}")
+    n_tip = int((result.tip_states > 0).sum())
+    if n_tip:
+        typer.echo(f"# {n_tip} of {result.phi.size} contact sizes (from a/R = "
+                   f"{result.a_over_R[result.tip_states > 0][0]:.3f}) have states accepted with "
+                   "the contact line's cells folded (--tip-rings): judged by the energy balance "
+                   "and the contact line advancing", err=True)
     if save_states is not None:
         typer.echo(f"# deformed meshes of {result.phi.size} contact sizes in {save_states}/ "
                    "(ParaView: states.pvd)", err=True)

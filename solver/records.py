@@ -112,7 +112,8 @@ class MarchResult:
                  "Gamma": float(self.Gamma[i]),
                  "Gamma_work": _finite_or_none(self.Gamma_work[i]),
                  "G": float(self.G[i]),
-                 "newton_iterations": int(self.newton_iterations[i])}
+                 "newton_iterations": int(self.newton_iterations[i]),
+                 "tip_states": int(self.tip_states[i])}
                 for i in range(self.phi.size)]
 
 

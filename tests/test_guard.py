@@ -135,7 +135,11 @@ def test_tip_rings_from_the_command_line_and_the_python_api(tmp_path):
                               "--tip-rings", "2", "--json", "--quiet"])
     assert out.exit_code == 0, out.output
     rows = [json.loads(line) for line in out.output.splitlines() if line.startswith("{")]
-    assert rows[-1]["a_over_R"] > 0.95
+    assert rows[-1]["a_over_R"] > 0.95 and rows[-1]["tip_states"] > 0
+    assert rows[0]["tip_states"] == 0
+    table = runner.invoke(app, ["solve", "--s", "0", "--phi-max", "90", "--mesh-ratio", "1.15",
+                                "--tip-rings", "2", "--quiet"])
+    assert table.exit_code == 0 and "contact line's cells folded (--tip-rings)" in table.output
     r = contactst.solve(0.0, 90.0, mesh_ratio=1.15, tip_rings=2)
     assert r.tip_states.any() and r.a_over_R[-1] == pytest.approx(rows[-1]["a_over_R"])
     with pytest.raises(ValueError, match="tip_rings"):
