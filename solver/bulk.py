@@ -110,9 +110,13 @@ class Bulk:
         H, q = self.fields(x)
         return float(np.sum(q * neohooke.volume_change(H) * self.dV))
 
-    def min_jacobian(self, x: np.ndarray) -> float:
+    def cell_min_jacobian(self, x: np.ndarray) -> np.ndarray:
+        """min J over the quadrature points of every cell (E,)."""
         H, _ = self.fields(x)
-        return float(1.0 + neohooke.volume_change(H).min())
+        return 1.0 + neohooke.volume_change(H).min(axis=1)
+
+    def min_jacobian(self, x: np.ndarray) -> float:
+        return float(self.cell_min_jacobian(x).min())
 
     def nodal_jacobian(self, x: np.ndarray) -> np.ndarray:
         """In-plane det(dx/dX) (E, 6) at the six P2 nodes of every cell.
@@ -143,10 +147,14 @@ class Bulk:
         off = X_r > 0
         return Jp * np.where(off, 1 + u_r / np.where(off, X_r, 1.0), 1.0)
 
-    def min_nodal_jacobian(self, x: np.ndarray) -> float:
-        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r."""
+    def cell_min_nodal_jacobian(self, x: np.ndarray) -> np.ndarray:
+        """min over the P2 nodes off the axis of J = det(in-plane) x_r / X_r,
+        for every cell (E,)."""
         J = self.nodal_volume_ratio(x)  # builds the nodal basis on first use
-        return float(np.min(J[self.node_coords[0, self._nodes_dofs].T > 0]))
+        return np.where(self.node_coords[0, self._nodes_dofs].T > 0, J, np.inf).min(axis=1)
+
+    def min_nodal_jacobian(self, x: np.ndarray) -> float:
+        return float(self.cell_min_nodal_jacobian(x).min())
 
     def residual(self, x: np.ndarray) -> np.ndarray:
         H, q = self.fields(x)

@@ -25,11 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import neohooke
-
 
 class Inadmissible(RuntimeError):
-    """A converged state the guard refuses (equilibrium.ConvergenceError's base)."""
+    """A converged state the guard refuses (solve_state raises it on as a
+    ConvergenceError)."""
 
 
 # The global checks that judge a march's sizes where the guard is relaxed at
@@ -83,6 +82,7 @@ class Guard:
         self._surface_order = np.asarray(surface_nodes)  # vertex, mid-side, vertex, ...
         self._cells = bulk.ub.element_dofs          # (6, E) P2 nodes of each cell
         self._vertices = bulk.ub.mesh.t             # (3, E)
+        self._n_vertices = bulk.n_vertices          # P2 numbering: vertices first
         self._tip_key = None
         self._tip = np.zeros(self._cells.shape[1], dtype=bool)
 
@@ -94,7 +94,7 @@ class Guard:
         vertex with them, and so on."""
         if self._tip_key != contact_node:
             ends = [contact_node]
-            if contact_node >= self._vertices.max() + 1:   # P2 numbering: vertices first
+            if contact_node >= self._n_vertices:
                 k = int(np.nonzero(self._surface_order == contact_node)[0][0])
                 ends = self._surface_order[[k - 1, k + 1]]
             tip = np.any(np.isin(self._cells, ends), axis=0)
@@ -108,13 +108,10 @@ class Guard:
         """Refuse the state x (raise Inadmissible), or accept it; a state
         accepted only because its failing cells are at the contact line of
         the bonded set `bonded` is counted in tip_states."""
-        H, _ = self.bulk.fields(x)
-        j_cell = 1.0 + neohooke.volume_change(H).min(axis=1)     # (E,) min J at its points
+        j_cell = self.bulk.cell_min_jacobian(x)
         bad = j_cell < self.min_jacobian
         if self.nodal:
-            J = self.bulk.nodal_volume_ratio(x)                   # (E, 6)
-            off_axis = self.bulk.node_coords[0, self._cells].T > 0
-            j_node = np.where(off_axis, J, np.inf).min(axis=1)
+            j_node = self.bulk.cell_min_nodal_jacobian(x)
             bad = bad | (j_node <= 0.0)
         if not bad.any():
             return
