@@ -139,10 +139,6 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
         spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
     if tip_rings is not None:
         spec = replace(spec, solver=replace(spec.solver, tip_rings=operator.index(tip_rings)))
-    elif growth == "rolling" and spec.solver.tip_rings:
-        # a preset's exemption is its loading marches' (growth 'auto' drops
-        # it in rolling ones): not carried over to a sweep grown by rolling
-        spec = replace(spec, solver=replace(spec.solver, tip_rings=0))
     return spec
 
 

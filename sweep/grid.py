@@ -357,7 +357,11 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
     if q is not None:  # the user's q, for every march
         solver = replace(solver, mesh=replace(solver.mesh, q=q))
     if growth is not None:
-        solver = replace(solver, growth=growth)
+        # a preset's exemption of the contact line's cells is its loading
+        # marches' (growth 'auto' drops it in rolling ones): not carried
+        # over to a sweep grown by rolling
+        solver = replace(solver, growth=growth,
+                         tip_rings=0 if growth == "rolling" else solver.tip_rings)
     # An explicit s grid is the user's own sweep: the preset's held-out
     # marches (chosen between the preset's s values) do not carry over.
     keep_held = holdout_s is not None or s_values is None
