@@ -35,6 +35,14 @@ from .guard import Guard, Inadmissible
 from .linalg import Factorization, LinearSolveError, LinearSolver, SymmetricUpper
 
 CHORD_CONTRACTION = 0.2
+# Relative residuals the linear solves must reach.  A Newton step needs
+# little: an error of STEP_RTOL in it only adds that much to the step's
+# contraction (a chord step contracts by up to CHORD_CONTRACTION anyway), and
+# convergence is still judged on the exact residual.  The path's tangent
+# z2 = M^-1 e_delta gives the stiffness and the predictors, so it is solved
+# tightly.
+STEP_RTOL = 1e-2
+PATH_RTOL = 1e-6
 
 
 class ConvergenceError(RuntimeError):
@@ -149,7 +157,7 @@ class _Embedded:
     def __init__(self, fact, pos: np.ndarray, n: int):
         self.fact, self.pos, self.n = fact, pos, n
 
-    def solve(self, b: np.ndarray, rtol: float = 1e-6) -> np.ndarray:
+    def solve(self, b: np.ndarray, rtol=1e-6) -> np.ndarray:
         g = np.zeros((self.n,) + b.shape[1:])
         g[self.pos] = b[:-1]
         g[-1] = b[-1]
@@ -200,7 +208,7 @@ class BorderedLU:
             else:
                 self.lu = linear.factorize(bonds, x)
             if linear is None or not linear.solver.fast:
-                self._z2 = self.lu.solve(self._e())
+                self._z2 = self.lu.solve(self._e(), PATH_RTOL)
         except LinearSolveError as err:
             raise ConvergenceError(f"tangent: {err}") from err
 
@@ -213,7 +221,7 @@ class BorderedLU:
     def z2(self) -> np.ndarray:
         if self._z2 is None:
             try:
-                self._z2 = self.lu.solve(self._e())
+                self._z2 = self.lu.solve(self._e(), PATH_RTOL)
             except LinearSolveError as err:
                 raise ConvergenceError(f"tangent: {err}") from err
         return self._z2
@@ -236,14 +244,14 @@ class BorderedLU:
         residual b (returned with the delta component, zero for 'fixed')."""
         try:
             if mode == "load":
-                return self.lu.solve(b)
+                return self.lu.solve(b, STEP_RTOL)
             rhs = np.concatenate([b[:-1], [0.0]]) if mode == "touch" \
                 else np.concatenate([b, [0.0]])
             if self._z2 is None:
-                z = self.lu.solve(np.column_stack([rhs, self._e()]))
+                z = self.lu.solve(np.column_stack([rhs, self._e()]), [STEP_RTOL, PATH_RTOL])
                 z1, self._z2 = z[:, 0].copy(), z[:, 1].copy()
             else:
-                z1 = self.lu.solve(rhs)
+                z1 = self.lu.solve(rhs, STEP_RTOL)
         except LinearSolveError as err:
             raise ConvergenceError(f"{mode} state: {err}") from err
         if mode == "fixed":

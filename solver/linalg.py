@@ -11,7 +11,8 @@ reused for as many right-hand sides as Newton wants (chord steps):
   sparsity pattern and shared by up to ``MAX_FACTORS`` live numeric
   factorisations (the march keeps several: the loaded state's, the unloaded
   state's, ...).  The pattern of the bordered tangent changes only when a
-  node is bonded.
+  node is bonded.  By default the factor is computed and stored in single
+  precision, and each solve is refined against the double-precision matrix.
 
 Every solve's relative residual is checked against the matrix it was asked
 about, with iterative refinement, so a bad pivot, a perturbed pivot of
@@ -32,7 +33,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-BACKENDS = ("auto", "pardiso", "superlu")
+BACKENDS = ("auto", "pardiso", "pardiso-double", "superlu")
+PRECISIONS = ("single", "double")  # of PARDISO's factor; solves are refined in double
 MAX_FACTORS = 32  # live numeric factorisations sharing one PARDISO analysis
 
 
@@ -40,11 +42,12 @@ class LinearSolveError(RuntimeError):
     pass
 
 
-def _refined_solve(A, solve1, b: np.ndarray, rtol: float, refinements: int) -> np.ndarray:
+def _refined_solve(A, solve1, b: np.ndarray, rtol, refinements: int) -> np.ndarray:
     """x = A^-1 b (b a vector or a few columns), refined until every column's
-    relative residual is below rtol."""
+    relative residual is below rtol (a number, or one per column)."""
     x = solve1(b)
     nb = np.linalg.norm(b, axis=0)
+    rtol = np.asarray(rtol, dtype=float)
 
     def bad(r):
         return np.any(np.linalg.norm(r, axis=0) > rtol * nb)
@@ -57,8 +60,10 @@ def _refined_solve(A, solve1, b: np.ndarray, rtol: float, refinements: int) -> n
     else:
         r = A @ x - b
         if bad(r):
-            rel = np.max(np.linalg.norm(r, axis=0) / np.where(nb > 0, nb, 1.0))
-            raise LinearSolveError(f"linear solve residual {rel:.1e} > {rtol:.0e}")
+            rel = np.linalg.norm(r, axis=0) / np.where(nb > 0, nb, 1.0)
+            worst = int(np.argmax(rel / rtol)) if rel.ndim else 0
+            raise LinearSolveError(f"linear solve residual {np.ravel(rel)[worst]:.1e} > "
+                                   f"{np.ravel(np.broadcast_to(rtol, rel.shape))[worst]:.0e}")
     if not np.all(np.isfinite(x)):
         raise LinearSolveError("non-finite solution of the linear system")
     return x
@@ -147,8 +152,13 @@ class PardisoAnalysis:
 
     MTYPE = -2  # real symmetric indefinite
 
-    def __init__(self, indptr: np.ndarray, indices: np.ndarray, data: np.ndarray):
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray, data: np.ndarray,
+                 precision: str = "single"):
+        if precision not in PRECISIONS:
+            raise ValueError(f"factor precision must be one of {PRECISIONS}, got {precision!r}")
         self.fn = _pardiso()
+        self.precision = precision
+        self.dtype = np.float32 if precision == "single" else np.float64
         self.n = indptr.size - 1
         self.ia = np.ascontiguousarray(indptr, dtype=np.int32) + 1  # one-based
         self.ja = np.ascontiguousarray(indices, dtype=np.int32) + 1
@@ -162,16 +172,24 @@ class PardisoAnalysis:
         ip[12] = 1   # weighted matching  } for saddle-point matrices
         ip[17] = -1  # report nnz(L)
         ip[20] = 1   # Bunch-Kaufman 1x1 and 2x2 pivots
+        # single: the factor in float32, which halves the memory traffic of
+        # the (memory-bound) factorisation and solves; _refined_solve's
+        # residuals in float64 bring each solve to its tolerance
+        ip[27] = 1 if precision == "single" else 0
         self.free_slots = list(range(MAX_FACTORS, 0, -1))
         self.live = True
-        self._call(11, 1, data)
+        self._call(11, 1, self.values(data))
+
+    def values(self, data: np.ndarray) -> np.ndarray:
+        """The matrix values in the precision PARDISO was set up for."""
+        return np.ascontiguousarray(data, dtype=self.dtype)
 
     def _call(self, phase: int, mnum: int, data: np.ndarray, b: np.ndarray | None = None):
         if b is None:
-            b = x = np.zeros(1)
+            b = x = np.zeros(1, dtype=self.dtype)
             nrhs = 1
         else:
-            b = np.asfortranarray(b, dtype=np.float64)
+            b = np.asfortranarray(b, dtype=self.dtype)
             x = np.zeros_like(b)
             nrhs = 1 if b.ndim == 1 else b.shape[1]
         err = ctypes.c_int32(0)
@@ -181,7 +199,7 @@ class PardisoAnalysis:
                 b.ctypes.data, x.ctypes.data, ctypes.byref(err))
         if err.value != 0:
             raise LinearSolveError(f"PARDISO error {err.value} in phase {phase}")
-        return x
+        return x.astype(np.float64, copy=False)
 
     def acquire(self) -> int | None:
         return self.free_slots.pop() if self.free_slots else None
@@ -190,7 +208,7 @@ class PardisoAnalysis:
         if not self.live:
             return
         try:
-            self._call(0, slot, np.zeros(1))  # free the numeric factor of this slot
+            self._call(0, slot, np.zeros(1, dtype=self.dtype))  # free the numeric factor of this slot
         except LinearSolveError:
             pass
         self.free_slots.append(slot)
@@ -199,7 +217,7 @@ class PardisoAnalysis:
         if getattr(self, "live", False) and _MKL:
             self.live = False
             try:
-                self._call(-1, 1, np.zeros(1))
+                self._call(-1, 1, np.zeros(1, dtype=self.dtype))
             except Exception:
                 pass
 
@@ -213,7 +231,7 @@ class PardisoFactorization:
         self.A = A
         self.analysis = analysis
         self.slot = slot
-        self.data = np.ascontiguousarray(upper_data, dtype=np.float64)
+        self.data = analysis.values(upper_data)
         try:
             analysis._call(22, slot, self.data)
         except LinearSolveError:
@@ -237,10 +255,11 @@ class _Fallback:
     """A PARDISO factorisation that falls back to SuperLU on the same matrix
     when one of its solves fails the residual check."""
 
-    def __init__(self, A: sp.csr_matrix, fast: PardisoFactorization):
+    def __init__(self, A: sp.csr_matrix, fast: PardisoFactorization, owner: "LinearSolver"):
         self.A = A
         self.fast = fast
         self.slow = None
+        self.owner = owner
 
     def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
         if self.fast is not None:
@@ -248,6 +267,7 @@ class _Fallback:
                 return self.fast.solve(b, rtol, refinements)
             except LinearSolveError:
                 self.fast = None  # free the slot
+                self.owner.fallbacks += 1
         if self.slow is None:
             self.slow = Factorization(self.A)
         return self.slow.solve(b, rtol, refinements)
@@ -256,23 +276,33 @@ class _Fallback:
 class LinearSolver:
     """Factorisations for one march: SuperLU, or PARDISO with the symbolic
     analysis kept per sparsity pattern (key: any hashable that changes when
-    the pattern does)."""
+    the pattern does).
+
+    Backends: 'pardiso' factorises in single precision and refines every
+    solve in double to its tolerance (mixed precision: the factor, the
+    memory-bound part, moves half the bytes); 'pardiso-double' keeps the
+    factor in double; 'auto' is 'pardiso' when MKL is installed, else
+    'superlu'.  The three give the same states to round-off."""
 
     def __init__(self, backend: str = "auto"):
         if backend not in BACKENDS:
             raise ValueError(f"linear solver must be one of {BACKENDS}, got {backend!r}")
-        if backend == "pardiso" and not pardiso_available():
-            raise ValueError("linear_solver='pardiso' needs the optional extra 'fast' "
+        if backend.startswith("pardiso") and not pardiso_available():
+            raise ValueError(f"linear_solver={backend!r} needs the optional extra 'fast' "
                              "(pip install 'contactst[fast]')")
-        self.backend = "pardiso" if backend != "superlu" and pardiso_available() else "superlu"
+        if backend == "superlu" or not pardiso_available():
+            self.backend = "superlu"
+        else:
+            self.backend = "pardiso" if backend == "auto" else backend
+        self.precision = "double" if self.backend == "pardiso-double" else "single"
         self._key = None
         self._analysis: PardisoAnalysis | None = None
         self.analyses = 0
-        self.fallbacks = 0
+        self.fallbacks = 0  # matrices handed to SuperLU after PARDISO failed on them
 
     @property
     def fast(self) -> bool:
-        return self.backend == "pardiso"
+        return self.backend != "superlu"
 
     def factorize(self, A: sp.csr_matrix, key=None, upper=None):
         """Factorisation of the symmetric matrix A (CSR).  For PARDISO,
@@ -293,15 +323,15 @@ class LinearSolver:
             if slot is not None:
                 fast = PardisoFactorization(A, self._analysis, slot, data)
                 if self._analysis.iparm[13] == 0:
-                    return _Fallback(A, fast)
+                    return _Fallback(A, fast, self)
                 # perturbed pivots: the ordering and matching of the analysis
                 # no longer suit these values; analyse this matrix afresh
                 del fast
-            self._analysis = PardisoAnalysis(indptr, indices, data)
+            self._analysis = PardisoAnalysis(indptr, indices, data, self.precision)
             self._key = key
             self.analyses += 1
             slot = self._analysis.acquire()
-            return _Fallback(A, PardisoFactorization(A, self._analysis, slot, data))
+            return _Fallback(A, PardisoFactorization(A, self._analysis, slot, data), self)
         except LinearSolveError:
             self.fallbacks += 1
             self._analysis, self._key = None, None

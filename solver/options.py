@@ -46,9 +46,11 @@ class SolverOptions:
         Newton iterations per solve before it counts as failed.
     profile_radius : float
         Surface profiles are kept for r <= profile_radius R.
-    linear_solver : {'auto', 'pardiso', 'superlu'}
+    linear_solver : {'auto', 'pardiso', 'pardiso-double', 'superlu'}
         'auto' takes MKL PARDISO when the extra 'fast' is installed, else
-        SuperLU; the results agree to round-off.
+        SuperLU.  'pardiso' keeps the factor in single precision and refines
+        every solve in double; 'pardiso-double' keeps it in double.  The
+        results agree to round-off.
     growth : {'loading', 'rolling', 'auto'}
         How the contact grows (GROWTH).  'loading' cannot pass the equator;
         'rolling' reaches past it; 'auto' rolls from s = 2 up.
