@@ -7,7 +7,7 @@ reused for as many right-hand sides as Newton wants (chord steps):
   symbolic analysis redone at every factorisation;
 - MKL PARDISO (optional extra ``fast``: the ``pypardiso`` wheel ships MKL),
   called directly for the symmetric-indefinite LDL^T (Bunch-Kaufman pivoting,
-  weighted matching, minimum-degree ordering) with the symbolic analysis done once per
+  weighted matching, the cheaper of two orderings) with the symbolic analysis done once per
   sparsity pattern and shared by up to ``MAX_FACTORS`` live numeric
   factorisations (the march keeps several: the loaded state's, the unloaded
   state's, ...).  The pattern of the bordered tangent changes only when a
@@ -35,6 +35,11 @@ import scipy.sparse.linalg as spla
 
 BACKENDS = ("auto", "pardiso", "pardiso-double", "superlu")
 PRECISIONS = ("single", "double")  # of PARDISO's factor; solves are refined in double
+# PARDISO's fill-in orderings (iparm[1]): minimum degree and METIS nested
+# dissection.  Each pattern is analysed with both and the one whose
+# factorisation costs fewer flops is kept: minimum degree on the march's
+# tangent, nested dissection on larger meshes (benchmarks/peer).
+ORDERINGS = {"minimum degree": 0, "nested dissection": 2}
 MAX_FACTORS = 32  # live numeric factorisations sharing one PARDISO analysis
 
 
@@ -153,7 +158,7 @@ class PardisoAnalysis:
     MTYPE = -2  # real symmetric indefinite
 
     def __init__(self, indptr: np.ndarray, indices: np.ndarray, data: np.ndarray,
-                 precision: str = "single"):
+                 precision: str = "single", ordering: int = 0):
         if precision not in PRECISIONS:
             raise ValueError(f"factor precision must be one of {PRECISIONS}, got {precision!r}")
         self.fn = _pardiso()
@@ -166,11 +171,12 @@ class PardisoAnalysis:
         self.iparm = np.zeros(64, dtype=np.int32)
         ip = self.iparm
         ip[0] = 1    # iparm set here, not defaults
-        ip[1] = 0    # minimum degree (AMD): less fill here than METIS, 12 vs 16 ms
+        ip[1] = ordering  # ORDERINGS: minimum degree or METIS nested dissection
         ip[9] = 8    # pivot perturbation 1e-8 (refinement below repairs it)
         ip[10] = 1   # symmetric scaling  } weighted matching: the robust choice
         ip[12] = 1   # weighted matching  } for saddle-point matrices
         ip[17] = -1  # report nnz(L)
+        ip[18] = -1  # report the factorisation's cost, Mflop
         ip[20] = 1   # Bunch-Kaufman 1x1 and 2x2 pivots
         # single: the factor in float32, which halves the memory traffic of
         # the (memory-bound) factorisation and solves; _refined_solve's
@@ -179,6 +185,11 @@ class PardisoAnalysis:
         self.free_slots = list(range(MAX_FACTORS, 0, -1))
         self.live = True
         self._call(11, 1, self.values(data))
+
+    @property
+    def factor_mflop(self) -> int:
+        """The numeric factorisation's cost as the analysis predicts it."""
+        return int(self.iparm[18])
 
     def values(self, data: np.ndarray) -> np.ndarray:
         """The matrix values in the precision PARDISO was set up for."""
@@ -327,7 +338,9 @@ class LinearSolver:
                 # perturbed pivots: the ordering and matching of the analysis
                 # no longer suit these values; analyse this matrix afresh
                 del fast
-            self._analysis = PardisoAnalysis(indptr, indices, data, self.precision)
+            self._analysis = min((PardisoAnalysis(indptr, indices, data, self.precision, o)
+                                  for o in ORDERINGS.values()),
+                                 key=lambda an: an.factor_mflop)
             self._key = key
             self.analyses += 1
             slot = self._analysis.acquire()

@@ -86,3 +86,17 @@ def test_backends_and_their_names():
         assert LinearSolver("auto").backend == "pardiso"
         assert LinearSolver("pardiso-double").backend == "pardiso-double"
         assert LinearSolver("pardiso-double").fast
+
+
+@needs_mkl
+def test_the_ordering_with_the_cheaper_factorisation_is_kept(saddle):
+    K, _ = saddle
+    solver = LinearSolver("pardiso")
+    solver.factorize(K)
+    U = sp.triu(K, format="csr")
+    U.sort_indices()
+    costs = {o: linalg.PardisoAnalysis(U.indptr, U.indices, U.data, "single", o).factor_mflop
+             for o in linalg.ORDERINGS.values()}
+    kept = solver._analysis
+    assert kept.factor_mflop == min(costs.values())
+    assert costs[int(kept.iparm[1])] == kept.factor_mflop
