@@ -43,7 +43,8 @@ bench:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
 
 # The march before/after: SuperLU, PARDISO with the energy check at every
-# size, and the default (every 4th); about 5 minutes on one core.
+# size, and the default (every 4th); then the factor in double against
+# single, three runs each; about 10 minutes on one core.
 bench-profile:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --linear-solver superlu --energy-check-every 1 --out benchmarks/march-superlu-result.json
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --energy-check-every 1 --out benchmarks/march-check-every-size-result.json
@@ -52,6 +53,7 @@ bench-profile:
 	  "MKL PARDISO, energy check at every size=benchmarks/march-check-every-size-result.json" \
 	  "PARDISO, energy check at every 4th size, xtol 1e-8 (now)=benchmarks/march-result.json" \
 	  --out docs/figures/march-profile.png
+	$(PYTHON) benchmarks/factor_precision.py --out benchmarks/factor-precision-result.json
 
 bench-sweep:
 	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json

@@ -308,7 +308,7 @@ class LinearSolver:
         self.precision = "double" if self.backend == "pardiso-double" else "single"
         self._key = None
         self._analysis: PardisoAnalysis | None = None
-        self.analyses = 0
+        self.analyses = 0  # sparsity patterns analysed (each with every ORDERINGS entry)
         self.fallbacks = 0  # matrices handed to SuperLU after PARDISO failed on them
 
     @property

@@ -9,7 +9,8 @@ triangle, as benchmarks/peer/punch.py factorises it) is analysed and
 factorised by MKL PARDISO (symmetric indefinite, mtype -2) directly, through
 the same ctypes entry point as contactst.solver.linalg, with several iparm
 settings: contactst's (minimum degree, symmetric scaling and weighted
-matching, pivot perturbation 1e-8), without scaling and matching (NGSolve's
+matching, pivot perturbation 1e-8, the factor in single precision), the
+same with the factor in double, without scaling and matching (NGSolve's
 choice for a symmetric matrix, with its perturbation 1e-13), and METIS
 nested dissection.  For each: analysis, numeric factorisation (phase 22)
 and solve (phase 33, PARDISO's own refinement only) times, median of
@@ -37,11 +38,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import punch  # noqa: E402
 from contactst.solver import linalg  # noqa: E402
 
-VARIANTS = {  # iparm entries changed from contactst's PardisoAnalysis
-    "contactst: AMD, scaling + matching, perturbation 1e-8": {},
+VARIANTS = {  # iparm entries changed from contactst's PardisoAnalysis in double
+    "contactst: AMD, scaling + matching, perturbation 1e-8, single-precision factor": {27: 1},
+    "AMD, scaling + matching, perturbation 1e-8 (the factor in double)": {},
     "AMD, no scaling/matching, perturbation 1e-8": {10: 0, 12: 0},
     "AMD, no scaling/matching, perturbation 1e-13 (NGSolve's)": {10: 0, 12: 0, 9: 13},
     "METIS, scaling + matching, perturbation 1e-8": {1: 2},
+    "METIS, scaling + matching, perturbation 1e-8, single-precision factor": {1: 2, 27: 1},
     "METIS, no scaling/matching, perturbation 1e-13": {1: 2, 10: 0, 12: 0, 9: 13},
 }
 
@@ -58,6 +61,8 @@ def analysis(U, changes: dict) -> linalg.PardisoAnalysis:
     ip[0], ip[1], ip[9], ip[10], ip[12], ip[17], ip[20] = 1, 0, 8, 1, 1, -1, 1  # as linalg
     for k, v in changes.items():
         ip[k] = v
+    an.precision = "single" if ip[27] else "double"
+    an.dtype = np.float32 if ip[27] else np.float64
     an.free_slots, an.live = [1], True
     return an
 
@@ -77,10 +82,10 @@ def main() -> None:
     A = linalg.SymmetricUpper(U)
     b = -c.residual(c.x)[c.free]
     b[0] += 1e-3
-    data = np.ascontiguousarray(U.data)
     rows = []
     for name, changes in VARIANTS.items():
         an = analysis(U, changes)
+        data = an.values(U.data)
         t = time.perf_counter()
         an._call(11, 1, data)
         t_an = time.perf_counter() - t
@@ -88,7 +93,12 @@ def main() -> None:
         for _ in range(args.repeat):
             t = time.perf_counter(); an._call(22, 1, data); tf.append(time.perf_counter() - t)
             t = time.perf_counter(); x = an._call(33, 1, data, b); ts.append(time.perf_counter() - t)
+        # one refinement in double, as linalg does for a single-precision factor
+        r1 = A @ x - b
+        x1 = x - an._call(33, 1, data, r1)
         rows.append(dict(setting=name, iparm_changes={str(k): v for k, v in changes.items()},
+                         relative_residual_refined_once=float(
+                             np.linalg.norm(A @ x1 - b) / np.linalg.norm(b)),
                          analysis_s=t_an, factorisation_s=statistics.median(tf),
                          solve_s=statistics.median(ts), nnz_L=int(an.iparm[17]),
                          perturbed_pivots=int(an.iparm[13]),
@@ -99,7 +109,8 @@ def main() -> None:
         print(f"{name:58s} analysis {r['analysis_s']*1e3:6.1f} ms  factor "
               f"{r['factorisation_s']*1e3:6.1f} ms  solve {r['solve_s']*1e3:5.1f} ms  "
               f"nnz(L) {r['nnz_L']:>9,}  perturbed {r['perturbed_pivots']:3d}  "
-              f"residual {r['relative_residual']:.1e}")
+              f"residual {r['relative_residual']:.1e}, refined once "
+              f"{r['relative_residual_refined_once']:.1e}")
     print(f"unknowns {c.n_free:,} (free), load average {os.getloadavg()[0]:.2f}")
     if args.out:
         with open(args.out, "w") as fh:

@@ -66,7 +66,8 @@ the shared machine): tangent assembly (contactst: Bulk.tangent_values and
 the scatter into the condensed upper-triangle CSR; NGSolve:
 BilinearForm.AssembleLinearization), residual (Bulk.residual; BilinearForm.
 Apply), numeric factorisation (contactst: linalg.LinearSolver.factorize with
-the symbolic analysis reused; NGSolve: the pardiso inverse's Update(), which
+the symbolic analysis reused, the factor in single precision; the same in
+double precision, `pardiso-double`, is timed in the same rounds; NGSolve: the pardiso inverse's Update(), which
 also reuses its analysis), solve (contactst: the factorisation's solve with
 the residual check and refinement of linalg; NGSolve: inverse * vector), and
 whole Newton solves from the reference state (total and per iteration,
@@ -159,10 +160,10 @@ class ContactstPunch:
     _MarchPattern: only the free rows and columns, upper triangle, every
     diagonal entry present."""
 
-    name = "contactst"
-
     def __init__(self, mesh: MeshTri, a: float = A_PUNCH, depth: float = DEPTH,
                  backend: str = "pardiso"):
+        # 'pardiso': the factor in single precision, solves refined in double
+        self.name = "contactst" if backend == "pardiso" else f"contactst ({backend})"
         t0 = time.perf_counter()
         self.bulk = b = Bulk(mesh, mu=MU)
         N = b.n_nodes
@@ -472,7 +473,9 @@ def main() -> None:
     cst = ContactstPunch(mesh)
     ngs = NGSolvePunch(mesh, inverse=args.ngsolve_inverse, compile_mode=args.ngsolve_compile,
                        default_rule=args.ngsolve_default_rule, matrix=args.ngsolve_matrix)
-    codes = (cst, ngs)
+    # the factor kept in double precision, timed in the same rounds
+    cst_double = ContactstPunch(mesh, backend="pardiso-double")
+    codes = (cst, ngs, cst_double)
 
     # warm-up solve (and the reference answer of each code)
     first = {c.name: c.newton(args.tol) for c in codes}
@@ -508,9 +511,11 @@ def main() -> None:
         row.update(c.info())
         results[c.name] = row
 
-    C, N = results["contactst"], results["NGSolve"]
-    ratio = {k: C[k] / N[k] for k in ("tangent", "residual", "factorisation", "solve",
-                                       "newton_iteration", "newton_total", "newton_iteration_best")}
+    C, N, D = results["contactst"], results["NGSolve"], results[cst_double.name]
+    keys = ("tangent", "residual", "factorisation", "solve",
+            "newton_iteration", "newton_total", "newton_iteration_best")
+    ratio = {k: C[k] / N[k] for k in keys}
+    ratio_double = {k: D[k] / N[k] for k in keys}
     force_rel = abs(C["punch_force"] - N["punch_force"]) / abs(N["punch_force"])
 
     def fmt(v):
@@ -529,6 +534,9 @@ def main() -> None:
                      ("newton_total", "Newton total [s]"),
                      ("newton_iteration_best", "per Newton iteration, best of the runs [s]")):
         rows.append((label, fmt(C[k]), fmt(N[k]), f"{ratio[k]:.2f}"))
+        if k in ("factorisation", "solve", "newton_iteration"):
+            rows.append(("  " + label + ", factor in double", fmt(D[k]), "",
+                         f"{ratio_double[k]:.2f}"))
     rows.append(("Newton iterations", str(C["newton_iterations"]), str(N["newton_iterations"]), ""))
     rows.append(("punch force P / mu", f"{C['punch_force']:.12f}", f"{N['punch_force']:.12f}",
                  f"rel. diff {force_rel:.1e}"))
@@ -551,6 +559,7 @@ def main() -> None:
                         newton_tolerance_decrement=args.tol),
         "repeat": args.repeat,
         "contactst": C, "NGSolve": N, "ratio_contactst_over_ngsolve": ratio,
+        "contactst_double_factor": D, "ratio_double_factor_over_ngsolve": ratio_double,
         "punch_force_relative_difference": force_rel,
         "first_solve": {k: {kk: vv for kk, vv in v.items() if kk != "decrements"}
                         for k, v in first.items()},
