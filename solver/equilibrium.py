@@ -38,7 +38,8 @@ CHORD_CONTRACTION = 0.2
 # Relative residuals the linear solves must reach.  A Newton step needs
 # little: an error of STEP_RTOL in it only adds that much to the step's
 # contraction (a chord step contracts by up to CHORD_CONTRACTION anyway), and
-# convergence is still judged on the exact residual.  The path's tangent
+# the residual after the step, computed exactly, decides whether it
+# descended.  The path's tangent
 # z2 = M^-1 e_delta gives the stiffness and the predictors, so it is solved
 # tightly.
 STEP_RTOL = 1e-2

@@ -37,8 +37,9 @@ BACKENDS = ("auto", "pardiso", "pardiso-double", "superlu")
 PRECISIONS = ("single", "double")  # of PARDISO's factor; solves are refined in double
 # PARDISO's fill-in orderings (iparm[1]): minimum degree and METIS nested
 # dissection.  Each pattern is analysed with both and the one whose
-# factorisation costs fewer flops is kept: minimum degree on the march's
-# tangent, nested dissection on larger meshes (benchmarks/peer).
+# factorisation costs fewer flops is kept.  Which wins depends on the mesh:
+# minimum degree on the default mesh's march tangent, nested dissection on
+# the published table's mesh (fine zone to 3.5 R) and on the peer punch.
 ORDERINGS = {"minimum degree": 0, "nested dissection": 2}
 MAX_FACTORS = 32  # live numeric factorisations sharing one PARDISO analysis
 
