@@ -43,15 +43,18 @@ bench:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
 
 # The march before/after: SuperLU, PARDISO with the energy check at every
-# size, and the default (every 4th); then the factor in double against
-# single, three runs each; about 10 minutes on one core.
+# size, the factor in double, and the default (every 4th size, the factor
+# in single precision); then the factor in double against single, three
+# runs each; about 12 minutes on one core.
 bench-profile:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --linear-solver superlu --energy-check-every 1 --out benchmarks/march-superlu-result.json
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --energy-check-every 1 --out benchmarks/march-check-every-size-result.json
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --linear-solver pardiso-double --out benchmarks/march-double-factor-result.json
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --out benchmarks/march-result.json
 	$(PYTHON) benchmarks/plot_march_profile.py "SuperLU (before)=benchmarks/march-superlu-result.json" \
 	  "MKL PARDISO, energy check at every size=benchmarks/march-check-every-size-result.json" \
-	  "PARDISO, energy check at every 4th size, xtol 1e-8 (now)=benchmarks/march-result.json" \
+	  "PARDISO, energy check at every 4th size, factor in double=benchmarks/march-double-factor-result.json" \
+	  "PARDISO, factor in single, refined in double (now)=benchmarks/march-result.json" \
 	  --out docs/figures/march-profile.png
 	$(PYTHON) benchmarks/factor_precision.py --out benchmarks/factor-precision-result.json
 

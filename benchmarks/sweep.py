@@ -1,9 +1,11 @@
 """Benchmark: wall time of a sweep preset with 1 and with 2 worker processes.
 
-    python benchmarks/sweep.py [--preset quick|published] [--jobs 1 2] [--out FILE.json]
+    python benchmarks/sweep.py [--preset quick|published] [--jobs 1 2] [--repeat 1]
+                               [--out FILE.json]
 
 Runs `contactst sweep --preset P --jobs N` from scratch for each N (a fresh
-file each time, in a temporary directory), prints the wall times and the
+file each time, in a temporary directory), `--repeat` times (the runs of
+the different N alternating), prints the wall times, their medians and the
 speed-up, and checks that the files hold the same triads.  Each worker is
 limited to one BLAS thread, so N workers use N cores.
 """
@@ -14,6 +16,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -58,17 +61,20 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--preset", default="quick")
     ap.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
 
-    walls, files = {}, {}
+    runs, files = {n: [] for n in args.jobs}, {}
     with tempfile.TemporaryDirectory() as tmp:
-        for n in args.jobs:
-            path = Path(tmp) / f"sweep-{n}.h5"
-            walls[n] = run(args.preset, n, path)
-            files[n] = path
-            print(f"--jobs {n}: {walls[n]:.1f} s wall", flush=True)
-        first = files[args.jobs[0]]
+        for rep in range(args.repeat):
+            for n in args.jobs:
+                path = Path(tmp) / f"sweep-{n}-{rep}.h5"
+                runs[n].append(run(args.preset, n, path))
+                files[(n, rep)] = path
+                print(f"--jobs {n}, run {rep + 1}: {runs[n][-1]:.1f} s wall", flush=True)
+        walls = {n: statistics.median(w) for n, w in runs.items()}
+        first = files[(args.jobs[0], 0)]
         with h5py.File(first, "r") as f:
             ref = f["triads/depth"][()]
         for n, path in files.items():
@@ -79,9 +85,12 @@ def main() -> None:
     base = walls[args.jobs[0]]
     result = {"preset": args.preset, "cores": os.cpu_count(), "host": platform.node(),
               "date": time.strftime("%Y-%m-%d"), **counts,
+              "repeat": args.repeat,
+              # the median of the runs, and every run
               "wall_s": {str(n): round(w, 1) for n, w in walls.items()},
+              "wall_s_runs": {str(n): [round(w, 1) for w in ws] for n, ws in runs.items()},
               "speedup": {str(n): round(base / w, 2) for n, w in walls.items()},
-              # each march's own wall time, from the run with the first --jobs
+              # each march's own wall time, from the first run with the first --jobs
               "march_wall_s": per_march, "march_wall_s_jobs": args.jobs[0]}
     print(json.dumps(result, indent=1))
     if args.out:

@@ -37,11 +37,12 @@ from .linalg import Factorization, LinearSolveError, LinearSolver, SymmetricUppe
 CHORD_CONTRACTION = 0.2
 # Relative residuals the linear solves must reach.  A Newton step needs
 # little: an error of STEP_RTOL in it only adds that much to the step's
-# contraction (a chord step contracts by up to CHORD_CONTRACTION anyway), and
-# the residual after the step, computed exactly, decides whether it
-# descended.  The path's tangent
-# z2 = M^-1 e_delta gives the stiffness and the predictors, so it is solved
-# tightly.
+# contraction (a chord step contracts by up to CHORD_CONTRACTION anyway).
+# Newton ends on a step below xtol, which an error of STEP_RTOL in that step
+# leaves below about xtol.  Predictors (a load-mode solve in rolling.py) are initial
+# guesses, loose too.  The path's tangent z2 = M^-1 e_delta gives the
+# stiffness and the path rate (loading work, unloading predictor), so it is
+# solved tightly.
 STEP_RTOL = 1e-2
 PATH_RTOL = 1e-6
 

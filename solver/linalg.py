@@ -51,9 +51,12 @@ class LinearSolveError(RuntimeError):
 def _refined_solve(A, solve1, b: np.ndarray, rtol, refinements: int) -> np.ndarray:
     """x = A^-1 b (b a vector or a few columns), refined until every column's
     relative residual is below rtol (a number, or one per column)."""
-    x = solve1(b)
     nb = np.linalg.norm(b, axis=0)
-    rtol = np.asarray(rtol, dtype=float)
+    try:
+        rtol = np.broadcast_to(np.asarray(rtol, dtype=float), nb.shape)
+    except ValueError:
+        raise ValueError(f"rtol {rtol!r} does not fit {np.shape(b)} right-hand sides") from None
+    x = solve1(b)
 
     def bad(r):
         return np.any(np.linalg.norm(r, axis=0) > rtol * nb)
@@ -66,10 +69,10 @@ def _refined_solve(A, solve1, b: np.ndarray, rtol, refinements: int) -> np.ndarr
     else:
         r = A @ x - b
         if bad(r):
-            rel = np.linalg.norm(r, axis=0) / np.where(nb > 0, nb, 1.0)
-            worst = int(np.argmax(rel / rtol)) if rel.ndim else 0
-            raise LinearSolveError(f"linear solve residual {np.ravel(rel)[worst]:.1e} > "
-                                   f"{np.ravel(np.broadcast_to(rtol, rel.shape))[worst]:.0e}")
+            rel = np.ravel(np.linalg.norm(r, axis=0) / np.where(nb > 0, nb, 1.0))
+            tol = np.ravel(rtol)
+            worst = int(np.argmax(rel / tol))
+            raise LinearSolveError(f"linear solve residual {rel[worst]:.1e} > {tol[worst]:.0e}")
     if not np.all(np.isfinite(x)):
         raise LinearSolveError("non-finite solution of the linear system")
     return x
@@ -306,7 +309,8 @@ class LinearSolver:
             self.backend = "superlu"
         else:
             self.backend = "pardiso" if backend == "auto" else backend
-        self.precision = "double" if self.backend == "pardiso-double" else "single"
+        # of the factor: SuperLU's and pardiso-double's are double
+        self.precision = "single" if self.backend == "pardiso" else "double"
         self._key = None
         self._analysis: PardisoAnalysis | None = None
         self.analyses = 0  # sparsity patterns analysed (each with every ORDERINGS entry)
@@ -315,6 +319,19 @@ class LinearSolver:
     @property
     def fast(self) -> bool:
         return self.backend != "superlu"
+
+    def _cheapest_analysis(self, indptr, indices, data) -> "PardisoAnalysis":
+        """The analysis of the pattern, with whichever ordering PARDISO can
+        do that predicts the cheapest factorisation."""
+        found, err = [], None
+        for ordering in ORDERINGS.values():
+            try:
+                found.append(PardisoAnalysis(indptr, indices, data, self.precision, ordering))
+            except LinearSolveError as e:
+                err = e
+        if not found:
+            raise err
+        return min(found, key=lambda an: an.factor_mflop)
 
     def factorize(self, A: sp.csr_matrix, key=None, upper=None):
         """Factorisation of the symmetric matrix A (CSR).  For PARDISO,
@@ -339,9 +356,7 @@ class LinearSolver:
                 # perturbed pivots: the ordering and matching of the analysis
                 # no longer suit these values; analyse this matrix afresh
                 del fast
-            self._analysis = min((PardisoAnalysis(indptr, indices, data, self.precision, o)
-                                  for o in ORDERINGS.values()),
-                                 key=lambda an: an.factor_mflop)
+            self._analysis = self._cheapest_analysis(indptr, indices, data)
             self._key = key
             self.analyses += 1
             slot = self._analysis.acquire()

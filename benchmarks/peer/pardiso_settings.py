@@ -1,5 +1,5 @@
-"""Which PARDISO settings suit the punch tangent: the evidence behind the
-proposal in docs/peer-readme-section.md (benchmarks/peer/punch.py's problem).
+"""Which PARDISO settings suit the punch tangent (benchmarks/peer/punch.py's
+problem), and what NGSolve's choice would cost.
 
     OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 python benchmarks/peer/pardiso_settings.py \
         [--n 50] [--grading 1.05] [--repeat 5] [--out FILE.json]
@@ -8,16 +8,18 @@ The converged tangent of contactst's punch problem (condensed, upper
 triangle, as benchmarks/peer/punch.py factorises it) is analysed and
 factorised by MKL PARDISO (symmetric indefinite, mtype -2) directly, through
 the same ctypes entry point as contactst.solver.linalg, with several iparm
-settings: contactst's (minimum degree, symmetric scaling and weighted
-matching, pivot perturbation 1e-8, the factor in single precision), the
-same with the factor in double, without scaling and matching (NGSolve's
-choice for a symmetric matrix, with its perturbation 1e-13), and METIS
-nested dissection.  For each: analysis, numeric factorisation (phase 22)
-and solve (phase 33, PARDISO's own refinement only) times, median of
-`--repeat`, nnz(L), perturbed pivots and the relative residual of the
-solve.  contactst.solver.linalg treats perturbed pivots as a reason for a
-fresh analysis, so the settings without matching are not what it would do
-today; see the proposal.
+settings: contactst's (symmetric scaling and weighted matching, pivot
+perturbation 1e-8, the factor in single precision) with each of its two
+orderings, minimum degree and METIS nested dissection (contactst keeps the
+one with the smaller predicted Mflop, reported here), the same with the
+factor in double, and without scaling and matching (NGSolve's choice for a
+symmetric matrix, with its perturbation 1e-13).  For each: analysis,
+numeric factorisation (phase 22) and solve (phase 33, PARDISO's own
+refinement only) times, median of `--repeat`, nnz(L), the predicted
+Mflop, perturbed pivots, and the relative residual of the solve before and
+after one refinement in double.  contactst.solver.linalg treats perturbed
+pivots as a reason for a fresh analysis, so it never keeps the settings
+without matching.
 """
 
 from __future__ import annotations
@@ -39,12 +41,13 @@ import punch  # noqa: E402
 from contactst.solver import linalg  # noqa: E402
 
 VARIANTS = {  # iparm entries changed from contactst's PardisoAnalysis in double
-    "contactst: AMD, scaling + matching, perturbation 1e-8, single-precision factor": {27: 1},
+    "AMD, scaling + matching, perturbation 1e-8, single-precision factor": {27: 1},
     "AMD, scaling + matching, perturbation 1e-8 (the factor in double)": {},
     "AMD, no scaling/matching, perturbation 1e-8": {10: 0, 12: 0},
     "AMD, no scaling/matching, perturbation 1e-13 (NGSolve's)": {10: 0, 12: 0, 9: 13},
     "METIS, scaling + matching, perturbation 1e-8": {1: 2},
-    "METIS, scaling + matching, perturbation 1e-8, single-precision factor": {1: 2, 27: 1},
+    "METIS, scaling + matching, perturbation 1e-8, single-precision factor "
+    "(contactst's choice here)": {1: 2, 27: 1},
     "METIS, no scaling/matching, perturbation 1e-13": {1: 2, 10: 0, 12: 0, 9: 13},
 }
 
@@ -58,7 +61,7 @@ def analysis(U, changes: dict) -> linalg.PardisoAnalysis:
     an.ja = U.indices.astype(np.int32) + 1
     an.pt = np.zeros(64, dtype=np.int64)
     an.iparm = ip = np.zeros(64, dtype=np.int32)
-    ip[0], ip[1], ip[9], ip[10], ip[12], ip[17], ip[20] = 1, 0, 8, 1, 1, -1, 1  # as linalg
+    ip[0], ip[1], ip[9], ip[10], ip[12], ip[17], ip[18], ip[20] = 1, 0, 8, 1, 1, -1, -1, 1  # as linalg
     for k, v in changes.items():
         ip[k] = v
     an.precision = "single" if ip[27] else "double"
@@ -101,6 +104,7 @@ def main() -> None:
                              np.linalg.norm(A @ x1 - b) / np.linalg.norm(b)),
                          analysis_s=t_an, factorisation_s=statistics.median(tf),
                          solve_s=statistics.median(ts), nnz_L=int(an.iparm[17]),
+                         factor_mflop=int(an.iparm[18]),
                          perturbed_pivots=int(an.iparm[13]),
                          relative_residual=float(np.linalg.norm(A @ x - b) / np.linalg.norm(b))))
         an._call(-1, 1, data)

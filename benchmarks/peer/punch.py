@@ -69,7 +69,8 @@ Apply), numeric factorisation (contactst: linalg.LinearSolver.factorize with
 the symbolic analysis reused, the factor in single precision; the same in
 double precision, `pardiso-double`, is timed in the same rounds; NGSolve: the pardiso inverse's Update(), which
 also reuses its analysis), solve (contactst: the factorisation's solve with
-the residual check and refinement of linalg; NGSolve: inverse * vector), and
+the residual check and refinement of linalg, to a relative residual of
+SOLVE_RTOL; NGSolve: inverse * vector), and
 whole Newton solves from the reference state (total and per iteration,
 the median of the runs; the best run's per-iteration time is printed too,
 as the figure least disturbed by the other core's load).
@@ -107,6 +108,7 @@ A_PUNCH = 0.5
 DEPTH = 0.05
 TOL = 1e-24
 MAX_IT = 30
+SOLVE_RTOL = 1e-10  # relative residual of contactst's solves (refined in double)
 
 
 # -- the mesh -------------------------------------------------------------------
@@ -217,7 +219,9 @@ class ContactstPunch:
         return self.fact
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        return self.fact.solve(b)
+        # as accurate as NGSolve's double-precision solve, so that both
+        # codes take the same Newton steps
+        return self.fact.solve(b, rtol=SOLVE_RTOL)
 
     def force(self, R: np.ndarray) -> float:
         return -float(R[self.punch_z].sum())
