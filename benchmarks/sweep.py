@@ -77,7 +77,7 @@ def main() -> None:
         first = files[(args.jobs[0], 0)]
         with h5py.File(first, "r") as f:
             ref = f["triads/depth"][()]
-        for n, path in files.items():
+        for path in files.values():
             with h5py.File(path, "r") as f:
                 np.testing.assert_allclose(f["triads/depth"][()], ref, rtol=1e-9)
         per_march = march_times(first)

@@ -245,9 +245,10 @@ def _read(path: Path, label: str):
 
     names = [k for k in STORED if k not in ("W_over_muR", "W_over_sigma", "profiles_r",
                                             "profiles_z")]
+    optional = ("tip_states",)  # absent in files written before it (MarchResult: zeros)
     with h5py.File(path, "r") as f:
         g = f[label]
-        data = {k: g[k][()] for k in names if k in g or k != "tip_states"}
+        data = {k: g[k][()] for k in names if k in g or k not in optional}
         s = float(g.attrs["s"])
     n = data["phi"].shape[0]
     return MarchResult(s=s, n_dofs=0, options={}, wall_time=0.0, failure=None,

@@ -105,7 +105,7 @@ class Factorization:
         except RuntimeError as err:  # "Factor is exactly singular"
             raise LinearSolveError(f"singular tangent: {err}") from err
 
-    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+    def solve(self, b: np.ndarray, rtol=1e-6, refinements: int = 3) -> np.ndarray:
         return _refined_solve(self.A, self.lu.solve, b, rtol, refinements)
 
 
@@ -257,7 +257,7 @@ class PardisoFactorization:
     def _solve1(self, b: np.ndarray) -> np.ndarray:
         return self.analysis._call(33, self.slot, self.data, b)
 
-    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+    def solve(self, b: np.ndarray, rtol=1e-6, refinements: int = 3) -> np.ndarray:
         return _refined_solve(self.A, self._solve1, b, rtol, refinements)
 
     def __del__(self):
@@ -276,7 +276,7 @@ class _Fallback:
         self.slow = None
         self.owner = owner
 
-    def solve(self, b: np.ndarray, rtol: float = 1e-6, refinements: int = 3) -> np.ndarray:
+    def solve(self, b: np.ndarray, rtol=1e-6, refinements: int = 3) -> np.ndarray:
         if self.fast is not None:
             try:
                 return self.fast.solve(b, rtol, refinements)
