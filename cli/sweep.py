@@ -81,7 +81,7 @@ def sweep(
     import contactst
     from contactst._api import sweep_spec
     from contactst._sweep import StoreError, parse_s_values, read_status
-    from contactst._sweep.progress import SweepProgress, describe
+    from contactst._sweep.progress import ROLE_NOTE, SweepProgress, describe
 
     try:
         spec = sweep_spec(preset.value, s=parse_s_values(s_values) if s_values else None,
@@ -126,7 +126,7 @@ def sweep(
     if bad:
         typer.echo(f"{len(bad)} march(es) did not reach {spec.reach()}:", err=True)
         for r in bad:
-            held = " (held out)" if r["role"] == "holdout" else ""
+            held = ROLE_NOTE.get(r["role"], "")
             where = ", ".join(f"{k} = {r[k]:g}" for k in spec.parameters)
             typer.echo(f"  {where}{held}: {r['status']}, {r['n_sizes']} contact sizes; "
                        f"{r['failure'].splitlines()[0] if r['failure'] else ''}", err=True)

@@ -68,7 +68,8 @@ class Surface:
         u0, u1, v0, v1 = self._box
         pts = np.column_stack([np.clip(np.log(X).ravel(), u0, u1),
                                np.clip(v_of(s, X).ravel(), v0, v1)])
-        wk = self.interp.layer_weights(np.broadcast_to(np.nan if t is None else t, X.shape))
+        wk = self.interp.layer_weights(np.broadcast_to(np.nan if t is None else t, X.shape),
+                                       s=s)
         wk = wk.reshape(X.size, -1)
 
         def read(layers):

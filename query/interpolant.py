@@ -50,6 +50,18 @@ shipped tables a natural cubic spline through all values (rule 'cubic')
 is a little closer to the held-out marches (benchmarks/query_axes.py), but
 it reads every layer, some past their own reach; linear reads two.
 
+The growth seam.  A table grown with growth 'auto' changes procedure at
+s = AUTO_ROLLING_FROM_S (the paper's loading below, rolling at zero load
+from there up), and no-slip contact remembers how it was made: at that s
+the two procedures put W/(mu R) up to 2% apart near the equator (d within
+0.2%; research/seam/).  One spline across that step bends around it, and a
+held-out march at s = 1.5 was 1.25% off in d.  A sweep therefore also runs
+the loading march at the seam's s (its /seam group), and the table is read
+as two branches that meet there: below the seam, the loading marches and
+that one; from it up, the rolling marches.  Each branch is a spline of its
+own (layers of one grid, `Grid.layer_branch`), and a query reads the branch
+of its s, so the table is discontinuous at the seam's s, as the model is.
+
 Domain.  Each march covers u from its smallest to its largest contact; a
 query's u limits are interpolated linearly in v between the two marches
 around its s.  Outside them, or past the largest s, there is no table
@@ -82,6 +94,10 @@ AXIS_LABEL = {"thickness": "h/R", "poisson": "nu"}
 AXIS_DEFAULTS = {"thickness": math.inf, "poisson": 0.5}
 LAYER_RULE = "linear"
 REACH_RULE = "common"
+# The branches of a table grown across the growth seam (module docstring):
+# a query at s < seam_s reads BELOW, at s >= seam_s ABOVE.  A table without
+# a seam is all BELOW.
+BELOW, ABOVE = 0, 1
 
 
 def jkr_radius(W_over_muR):
@@ -109,13 +125,17 @@ class Grid:
     c_d: np.ndarray          # (len(u), len(v), K)
     c_phi: np.ndarray        # ln(phi / phi_flat(d)): the contact line's polar angle
     march_s: np.ndarray      # the table's s values, ascending
-    march_u_lo: np.ndarray   # (K, len(march_s)): ln W/(mu R) of each march's smallest contact
+    # (K, len(march_s)), NaN where a layer has no march at that s (the
+    # other branch's side of the seam):
+    march_u_lo: np.ndarray   # ln W/(mu R) of each march's smallest contact
     march_u_hi: np.ndarray   # ... and largest
     march_a_hi: np.ndarray   # a/R of each march's largest contact
     march_a_lo: np.ndarray   # ... and smallest
     march_phi_hi: np.ndarray  # contact-line angle of each march's largest contact, deg
     axis: np.ndarray         # the further parameter's name ('' for a table over s alone)
-    axis_values: np.ndarray  # (K,) its values, ascending (h/R, nu; NaN for s alone)
+    axis_values: np.ndarray  # (K,) each layer's value of it (h/R, nu; NaN for s alone)
+    layer_branch: np.ndarray  # (K,) each layer's branch: BELOW the growth seam or ABOVE it
+    seam_s: np.ndarray       # () the s where the branches meet (inf: a table of one branch)
 
     def arrays(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -174,21 +194,37 @@ def table_axis(marches) -> str:
 
 def build_grid(marches) -> Grid:
     """Thin-plate spline of the corrections, evaluated on the cache grid:
-    one spline per value of the table's further parameter, on one box."""
+    one spline per layer, on one box.  A layer is a value of the table's
+    further parameter on one branch of the growth seam (`marches.branch`)."""
     from scipy.interpolate import RBFInterpolator
 
     axis = table_axis(marches)
+    branch = np.asarray(marches.branch)
+    seam_s = float(np.min(marches.s[branch == ABOVE])) if np.any(branch == ABOVE) else math.inf
+    if math.isfinite(seam_s) and not np.any((branch == BELOW) & (marches.s == seam_s)):
+        raise ValueError(f"the table's branches do not meet: no march below the growth seam "
+                         f"at its s = {seam_s:g}")
     values = np.unique(getattr(marches, axis)) if axis else np.array([np.nan])
-    layers = [marches.select(getattr(marches, axis) == x) if axis else marches for x in values]
+    pairs = [(b, x) for b in (BELOW, ABOVE) if np.any(branch == b) for x in values]
+    layers = [marches.select((branch == b) & ((getattr(marches, axis) == x) if axis else True))
+              for b, x in pairs]
     s_list = np.unique(marches.s)
-    for x, m in zip(values, layers):
-        if np.unique(m.s).size < 2:
-            raise ValueError("a table needs marches at two s values at least to interpolate in s")
-        if not np.array_equal(np.unique(m.s), s_list):
-            missing = ", ".join(f"{s:g}" for s in np.setdiff1d(s_list, m.s))
-            raise ValueError(f"the table has no finished march at s = {missing} for "
-                             f"{AXIS_LABEL[axis]} = {x:g}: every value needs the same s grid "
-                             "(run the sweep again to retry it, or sweep without that s)")
+    for b in (BELOW, ABOVE):
+        mine = [(x, m) for (bb, x), m in zip(pairs, layers) if bb == b]
+        if not mine:
+            continue
+        s_branch = np.unique(marches.s[branch == b])
+        for x, m in mine:
+            if np.unique(m.s).size < 2:
+                raise ValueError("a table needs marches at two s values at least to interpolate "
+                                 "in s" + (" on each side of its growth seam"
+                                           if math.isfinite(seam_s) else ""))
+            if not np.array_equal(np.unique(m.s), s_branch):
+                missing = ", ".join(f"{s:g}" for s in np.setdiff1d(s_branch, m.s))
+                raise ValueError(f"the table has no finished march at s = {missing} for "
+                                 f"{AXIS_LABEL[axis]} = {x:g}: every value needs the same s "
+                                 "grid (run the sweep again to retry it, or sweep without "
+                                 "that s)")
     u, v = np.log(marches.W_over_muR), v_of(marches.s, marches.W_over_muR)
     gu = np.linspace(u.min(), u.max(), GRID_U)
     gv = np.linspace(v.min(), v.max(), GRID_V)
@@ -205,12 +241,13 @@ def build_grid(marches) -> Grid:
         c_phi.append(vals[:, 1].reshape(UU.shape))
         for key, col, f in (("lo", um, np.min), ("hi", um, np.max), ("a_hi", m.a_over_R, np.max),
                             ("a_lo", m.a_over_R, np.min), ("phi_hi", m.phi_deg, np.max)):
-            lims[key].append([f(col[m.s == s]) for s in s_list])
+            lims[key].append([f(col[m.s == s]) if np.any(m.s == s) else np.nan for s in s_list])
     return Grid(u=gu, v=gv, c_d=np.stack(c_d, axis=-1), c_phi=np.stack(c_phi, axis=-1),
                 march_s=s_list, march_u_lo=np.array(lims["lo"]), march_u_hi=np.array(lims["hi"]),
                 march_a_hi=np.array(lims["a_hi"]), march_a_lo=np.array(lims["a_lo"]),
                 march_phi_hi=np.array(lims["phi_hi"]), axis=np.array(axis),
-                axis_values=np.asarray(values, float))
+                axis_values=np.array([x for _, x in pairs], float),
+                layer_branch=np.array([b for b, _ in pairs], int), seam_s=np.array(seam_s))
 
 
 class Interpolant:
@@ -241,10 +278,15 @@ class Interpolant:
         g = grid
         self.axis = g.axis_name
         self._coordinate = coordinate or AXIS_COORDINATE.get(self.axis)
-        self._t = self._coordinate(g.axis_values) if self.axis else np.zeros(1)
-        order = np.argsort(self._t)
-        self._order = order  # layers by ascending coordinate (R/h descends with h)
-        self._t_sorted = self._t[order]
+        self._t = (self._coordinate(g.axis_values) if self.axis
+                   else np.zeros(g.axis_values.size))
+        self.seam_s = float(g.seam_s)
+        # each branch's layers, by ascending coordinate (R/h descends with h)
+        self._branches = {}
+        for b in np.unique(g.layer_branch):
+            idx = np.flatnonzero(g.layer_branch == b)
+            idx = idx[np.argsort(self._t[idx])]
+            self._branches[int(b)] = (idx, self._t[idx])
 
     # --- the further parameter -------------------------------------------
 
@@ -255,34 +297,53 @@ class Interpolant:
         vals = self.grid.axis_values
         return float(vals.min()), float(vals.max())
 
-    def layer_weights(self, t, rule: str | None = None) -> np.ndarray:
-        """Weights of the layers at each t, shape t.shape + (K,), summing to
-        1: linear in the axis coordinate between the two layers around t
-        (rule 'linear'), or the natural cubic spline through all layers
-        ('cubic'); default the interpolant's own rule for the corrections.
-        t outside the table's values is clipped (evaluate flags it)."""
-        shape = np.shape(t)
-        K = self._t.size
+    def branch_of(self, s) -> np.ndarray:
+        """The branch (BELOW, ABOVE) a query at s reads: ABOVE from the
+        growth seam's s up, BELOW under it and in a table without a seam."""
+        return np.where(np.asarray(s, float) >= self.seam_s, ABOVE, BELOW)
+
+    def layer_weights(self, t, rule: str | None = None, s=None) -> np.ndarray:
+        """Weights of the layers at each t (and s), shape t.shape + (K,),
+        summing to 1 over the layers of the branch of s (branch_of; s is
+        needed only in a table with a growth seam): linear in the axis
+        coordinate between the two layers around t (rule 'linear'), or the
+        natural cubic spline through all of them ('cubic'); default the
+        interpolant's own rule for the corrections.  t outside the table's
+        values is clipped (evaluate flags it)."""
+        if s is None and math.isfinite(self.seam_s):
+            raise ValueError("this table has a growth seam: the layers' weights need s")
+        shape = np.broadcast_shapes(np.shape(t), np.shape(s)) if s is not None else np.shape(t)
+        t = np.broadcast_to(np.asarray(t, float), shape)
+        side = self.branch_of(np.broadcast_to(np.asarray(0.0 if s is None else s, float), shape))
+        out = np.zeros(shape + (self._t.size,))
+        for b, (idx, ts) in self._branches.items():
+            here = side == b
+            if here.any():
+                out[here] = self._weights_among(idx, ts, t[here], rule)
+        return out
+
+    def _weights_among(self, idx, ts, t, rule) -> np.ndarray:
+        """layer_weights over the layers idx (ascending coordinates ts) only."""
+        out = np.zeros(np.shape(t) + (self._t.size,))
+        K = idx.size
         if K == 1:  # a table over s alone, or of one layer
-            return np.ones(shape + (1,))
-        ts = self._t_sorted
+            out[..., idx[0]] = 1.0
+            return out
         tc = np.clip(self._coordinate(t), ts[0], ts[-1])
-        out = np.zeros(shape + (K,))
         if (rule or self.rule) == "cubic" and K >= 3:
             from scipy.interpolate import CubicSpline
 
             # the spline is linear in its data: its weights are the splines
             # through the unit vectors
-            w = CubicSpline(ts, np.eye(K), bc_type="natural")(tc)
-            out[..., self._order] = w
+            out[..., idx] = CubicSpline(ts, np.eye(K), bc_type="natural")(tc)
             return out
-        j = np.clip(np.searchsorted(ts, tc, side="right") - 1, 0, ts.size - 2)
+        j = np.clip(np.searchsorted(ts, tc, side="right") - 1, 0, K - 2)
         w = (tc - ts[j]) / (ts[j + 1] - ts[j])
         # at a layer's own value (to round-off) read that layer alone, so
         # that the reach there is its own
         w = np.where(w < 1e-9, 0.0, np.where(w > 1 - 1e-9, 1.0, w))
-        np.put_along_axis(out, self._order[j][..., None], (1 - w)[..., None], axis=-1)
-        np.put_along_axis(out, self._order[j + 1][..., None], w[..., None], axis=-1)
+        np.put_along_axis(out, idx[j][..., None], (1 - w)[..., None], axis=-1)
+        np.put_along_axis(out, idx[j + 1][..., None], w[..., None], axis=-1)
         return out
 
     def _axis_values(self, t, shape):
@@ -292,14 +353,14 @@ class Interpolant:
 
     # --- reading the grid ------------------------------------------------
 
-    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray, t) -> np.ndarray:
+    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray, t, s) -> np.ndarray:
         g = self.grid
         fu = (np.clip(u, g.u[0], g.u[-1]) - g.u[0]) / (g.u[1] - g.u[0])
         fv = (np.clip(v, g.v[0], g.v[-1]) - g.v[0]) / (g.v[1] - g.v[0])
         i = np.minimum(fu.astype(int), g.u.size - 2)
         j = np.minimum(fv.astype(int), g.v.size - 2)
         tu, tv = fu - i, fv - j
-        wk = self.layer_weights(t)
+        wk = self.layer_weights(t, s=s)
         out = 0.0
         for k in range(values.shape[-1]):
             if not wk[..., k].any():
@@ -318,10 +379,13 @@ class Interpolant:
         s = np.asarray(s, float)
         t = self._axis_values(t, s.shape)
         vq, vm = v_limits(s), v_limits(self.grid.march_s)
-        wk = self.layer_weights(t, "linear")  # a spline could overshoot a reach
-        per_layer = np.stack([np.interp(vq, vm, row) for row in values], axis=-1)
+        wk = self.layer_weights(t, "linear", s)  # a spline could overshoot a reach
+        # a layer's row is NaN at the s of the other branch's marches: read
+        # between its own
+        per_layer = np.stack([np.interp(vq, vm[np.isfinite(row)], row[np.isfinite(row)])
+                              for row in values], axis=-1)
         if reduce is None:
-            return (wk * per_layer).sum(axis=-1)
+            return np.where(wk > 0, wk * per_layer, 0.0).sum(axis=-1)
         # the extreme over the layers read (weight > 0): the others stand aside
         aside = np.inf if reduce is np.minimum else -np.inf
         return reduce.reduce(np.where(wk > 0, per_layer, aside), axis=-1)
@@ -336,7 +400,7 @@ class Interpolant:
         t = self._axis_values(t, X.shape)
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v, t)))
+            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v, t, s)))
 
     @property
     def s_max(self) -> float:
@@ -373,10 +437,12 @@ class Interpolant:
         further parameter's value, a/R of its smallest and largest contact
         and its largest contact-line angle (deg)."""
         g = self.grid
-        j = int(np.argmin(np.abs(v_limits(g.march_s) - v_limits(s))))
-        k = 0
+        idx, ts = self._branches[int(self.branch_of(s))]
+        k = idx[0]
         if self.axis and t is not None:
-            k = int(np.argmin(np.abs(self._t - self._coordinate(t))))
+            k = idx[int(np.argmin(np.abs(ts - self._coordinate(t))))]
+        own = np.isfinite(g.march_phi_hi[k])  # the marches of s's branch
+        j = np.flatnonzero(own)[int(np.argmin(np.abs(v_limits(g.march_s[own]) - v_limits(s))))]
         return {"s": float(g.march_s[j]), "value": float(g.axis_values[k]),
                 "a_lo": float(g.march_a_lo[k, j]), "a_hi": float(g.march_a_hi[k, j]),
                 "phi_hi": float(g.march_phi_hi[k, j])}
@@ -385,8 +451,8 @@ class Interpolant:
         """(eq (12)'s d, c_d, c_phi) read off the grid at u = ln W/(mu R), s, t."""
         X = np.exp(u)
         v = v_of(s, X)
-        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v, t), \
-            self._bilinear(self.grid.c_phi, u, v, t)
+        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v, t, s), \
+            self._bilinear(self.grid.c_phi, u, v, t, s)
 
     def _phi_deg(self, u, s, t):
         """The interpolated contact-line angle (deg) at u = ln W/(mu R), s, t."""

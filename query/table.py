@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .interpolant import AXIS_DEFAULTS, table_axis  # the half-space's thickness and nu
+from .interpolant import ABOVE, AXIS_DEFAULTS, BELOW, table_axis  # the half-space's thickness and nu
 
 SHIPPED_TABLE = "contactst-table.h5"
 # The shipped tables over a further parameter (triads-only copies of the
@@ -39,11 +39,14 @@ class Marches:
     phi_deg: np.ndarray
     thickness: np.ndarray = field(default=None)  # h/R of the march's layer (inf: half-space)
     poisson: np.ndarray = field(default=None)    # the gel's Poisson's ratio
+    branch: np.ndarray = field(default=None)     # BELOW or ABOVE the growth seam (interpolant)
 
     def __post_init__(self):
         for name, default in AXIS_DEFAULTS.items():
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.full(self.s.shape, default))
+        if self.branch is None:
+            object.__setattr__(self, "branch", np.full(self.s.shape, BELOW))
 
     def __len__(self) -> int:
         return self.s.size
@@ -193,15 +196,27 @@ def _seed_radius(attrs: dict) -> float:
                          "the rows it remembers cannot be told apart") from None
 
 
+SEAM_GROUP = "seam"  # the loading marches at the growth seam's s (sweep.grid.seam_points)
+
+
 def read_marches(path: Path, group: str = "marches") -> Marches:
     """The rows of every march in `group` ('marches': the table; 'holdout':
     the held-out marches) with a finite W, in grid order, with each row's
     layer thickness h/R and Poisson's ratio; on a compressible gel from
-    SEED_MEMORY times the march's first contact on."""
-    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg",
+    SEED_MEMORY times the march's first contact on.
+
+    The table's rows also include those of its /seam marches, if it has
+    any: the loading marches at the s where growth 'auto' changes
+    procedure.  Those and the rows below their s are the BELOW branch, the
+    others the ABOVE one (interpolant: the growth seam)."""
+    cols = {k: [] for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg", "branch",
                             *AXIS_DEFAULTS)}
-    for m in stored_marches(path, (group,), ("W_over_muR", "d_over_R", "a_over_R", "phi"),
-                            attrs=True, axes=True):
+    groups = (group, SEAM_GROUP) if group == "marches" else (group,)
+    stored = stored_marches(path, groups, ("W_over_muR", "d_over_R", "a_over_R", "phi"),
+                            attrs=True, axes=True)
+    seam = [m["s"] for m in stored if m["group"] == SEAM_GROUP]
+    seam_s = min(seam) if seam else np.inf
+    for m in stored:
         W, d, a = m["W_over_muR"], m["d_over_R"], m["a_over_R"]
         # a row is usable only with all three finite and positive: one NaN
         # would spoil the whole spline
@@ -213,6 +228,8 @@ def read_marches(path: Path, group: str = "marches") -> Marches:
         cols["d_over_R"].append(d[ok])
         cols["a_over_R"].append(a[ok])
         cols["phi_deg"].append(np.degrees(m["phi"][ok]))
+        above = m["group"] != SEAM_GROUP and m["s"] >= seam_s
+        cols["branch"].append(np.full(int(ok.sum()), ABOVE if above else BELOW))
         for name in AXIS_DEFAULTS:
             cols[name].append(np.full(int(ok.sum()), m[name]))
     if not cols["s"] or not sum(c.size for c in cols["s"]):

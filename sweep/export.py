@@ -12,7 +12,7 @@ import numpy as np
 
 from contactst._query.table import fingerprint
 
-from .grid import label_index
+from .grid import ROLES, label_index
 
 COLUMNS = ("s", "phi_deg", "a_over_R", "d_over_R", "W_over_muR", "W_over_sigma",
            "Gamma", "Gamma_work", "G_noise", "d_noise")
@@ -88,7 +88,9 @@ def export_triads_h5(table: Path, out: Path) -> int:
             for name in ("grid", "triads"):
                 if name in src:
                     src.copy(src[name], dst, name=name)
-            for role in ("marches", "holdout"):
+            for role in ROLES:
+                if role not in src:
+                    continue  # a file written before the role existed
                 group = dst.create_group(role)
                 for label, g in src.get(role, {}).items():
                     h = group.create_group(label)

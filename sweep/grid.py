@@ -23,12 +23,16 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
-from contactst.solver.options import GROWTH, S_MAX, check, check_gel, validate
+from contactst.solver.options import (AUTO_ROLLING_FROM_S, GROWTH, MAX_PHI_DEG, S_MAX, check,
+                                      check_gel, validate)
 
 PARAMETERS = ("s",)  # the dimensions of a sweep over s alone (SweepSpec.parameters)
 # The optional dimensions, in this order after s: the gel layer's thickness
 # h/R (inf: the half-space) and the small-strain Poisson's ratio.
 AXES = ("thickness", "poisson")
+# The store's groups of marches (Job.role): the table's, the held-out ones,
+# and the loading marches at the growth seam (SweepSpec.seam_points).
+ROLES = ("marches", "holdout", "seam")
 
 
 @dataclass(frozen=True)
@@ -147,18 +151,51 @@ class SweepSpec:
     def holdout_points(self) -> list[dict]:
         return self._product(self.axis_values(held_out=True)) if self.holdout_s else []
 
+    @property
+    def seam_s(self) -> float | None:
+        """The s where growth 'auto' changes procedure in this grid: its
+        smallest s grown by rolling, when it also has s grown by loading
+        (None otherwise: one procedure throughout)."""
+        if self.solver.growth != "auto":
+            return None
+        above = [s for s in self.s_values if s >= AUTO_ROLLING_FROM_S]
+        below = [s for s in self.s_values if s < AUTO_ROLLING_FROM_S]
+        return above[0] if above and below else None
+
+    def seam_points(self) -> list[dict]:
+        """The grid's points at the seam's s, once more: each is also
+        marched by loading, the procedure below the seam, so that the table
+        has both sides of the seam at that s.  Why: no-slip contact
+        remembers how it was made, and there the two procedures put W up
+        to 2% apart near the equator (research/seam/); the query reads
+        each side from its own marches (query/interpolant.py)."""
+        if self.seam_s is None:
+            return []
+        return self._product(self.axis_values() | {"s": (self.seam_s,)})
+
     def jobs(self) -> list["Job"]:
-        """Every march of the sweep: the table's, then the held-out ones."""
+        """Every march of the sweep: the table's, the held-out ones, then
+        the loading ones at the growth seam."""
         return ([Job("marches", i, p) for i, p in enumerate(self.points())]
-                + [Job("holdout", i, p) for i, p in enumerate(self.holdout_points())])
+                + [Job("holdout", i, p) for i, p in enumerate(self.holdout_points())]
+                + [Job("seam", i, p) for i, p in enumerate(self.seam_points())])
 
     def solver_for(self, role: str, s: float = 0.0) -> SolverOptions:
         """The options of a march: held-out marches on a mesh shifted by
-        half a ring, so that their contact sizes fall between the table's."""
+        half a ring, so that their contact sizes fall between the table's;
+        the seam's marches grown by loading, as growth 'auto' grows below
+        the seam."""
         m = self.solver.mesh
         if role == "holdout":
             m = replace(m, r_inner=m.r_inner * math.sqrt(m.q))
+        if role == "seam":
+            return replace(self.solver, mesh=m, growth="loading")
         return replace(self.solver, mesh=m)
+
+    def phi_max_for(self, role: str) -> float:
+        """The largest contact-line angle of a march (deg): the seam's
+        loading marches stop at the equator, as loading does."""
+        return min(self.phi_max_deg, MAX_PHI_DEG) if role == "seam" else self.phi_max_deg
 
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q

@@ -46,7 +46,10 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
            if "thickness" in spec.parameters and m.domain_radius is None else "")
         + ("" if spec.solver.growth != "auto" else
            f"\n  growth auto: the paper's loading below s = {AUTO_ROLLING_FROM_S:g} "
-           "(stops at the equator), rolling at zero load from there up"),
+           "(stops at the equator), rolling at zero load from there up"
+           + ("" if spec.seam_s is None else
+              f"; at s = {spec.seam_s:g} also by loading, the seam's other side "
+              f"({len(spec.seam_points())} march(es))")),
         *([f"  under load: every contact size's fixed-contact curve pulled into tension at up to "
            f"{spec.solver.tension_samples} states (growth loading)"]
           if spec.solver.tension_samples else []),
@@ -58,11 +61,14 @@ def _ordinal(n: int) -> str:
     return "" if n == 1 else {2: "second ", 3: "third "}.get(n, f"{n}th ")
 
 
+# How the log names a march that is not a table point.
+ROLE_NOTE = {"holdout": " (held out)", "seam": " (by loading, the seam's other side)"}
+
+
 def format_record(record: dict) -> str:
     """One line per finished grid point, for the log."""
     p = ", ".join(f"{k} = {v:g}" for k, v in record["point"].items())
-    if record.get("role") == "holdout":
-        p += " (held out)"
+    p += ROLE_NOTE.get(record.get("role"), "")
     r = record["result"]
     if r is None:
         return f"{p}: FAILED after {record['wall_time']:.0f} s: {record['failure'].splitlines()[0]}"

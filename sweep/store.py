@@ -43,6 +43,11 @@ Gamma over mu R^3, loads over mu R^2)::
     /holdout/<NNN>_s=<s>    held-out marches, laid out as /marches (not in
                             the triads): s between the grid's, on a mesh
                             shifted by half a ring, to test the query
+    /seam/<NNN>_s=<s>       a grid grown with growth 'auto' across the s where
+                            it changes procedure: the points at that s once
+                            more, grown by loading (to the equator), laid out
+                            as /marches (not in the triads): the side of the
+                            seam below it (SweepSpec.seam_points)
 
 W/sigma is +inf at s = 0 (IEEE infinity).  The triads are rebuilt from the
 march groups at every update, so they always match them.
@@ -65,7 +70,7 @@ import numpy as np
 from contactst.solver.records import STORED
 
 from . import provenance
-from .grid import AXES, PARAMETERS, Job, SweepSpec, label_index
+from .grid import AXES, PARAMETERS, ROLES, Job, SweepSpec, label_index
 
 FORMAT = "contactst-sweep"
 FORMAT_VERSION = 1
@@ -178,7 +183,7 @@ def read_status(path: Path) -> list[dict]:
     """One dict per stored grid point: label, parameters, status, failure, wall time."""
     out = []
     with h5py.File(path, "r") as f:
-        groups = [(role, label, g) for role in ("marches", "holdout")
+        groups = [(role, label, g) for role in ROLES
                   for label, g in f.get(role, {}).items()]
         for role, label, g in groups:
             row = {"label": f"{role}/{label}", "role": role, "status": str(g.attrs["status"]),
@@ -232,8 +237,8 @@ def _initialise(f: h5py.File, spec: SweepSpec) -> None:
     f.attrs["updated"] = f.attrs["created"]
     grid = f.create_group("grid")
     grid.create_dataset("s", data=np.asarray(spec.s_values, float))
-    f.create_group("marches")
-    f.create_group("holdout")
+    for role in ROLES:
+        f.create_group(role)
     f["grid"].create_dataset("holdout_s", data=np.asarray(spec.holdout_s, float))
     for a in AXES:
         if a in spec.parameters:
@@ -304,7 +309,7 @@ def _inspect(path: Path) -> tuple[dict, set[str]]:
         if version != FORMAT_VERSION:
             raise StoreError(f"{path} has sweep format version {version}; this contactst "
                              f"writes version {FORMAT_VERSION}")
-        done = {f"{role}/{name}" for role in ("marches", "holdout")
+        done = {f"{role}/{name}" for role in ROLES
                 for name, g in f.get(role, {}).items() if g.attrs.get("status") != "failed"}
     return spec, done
 

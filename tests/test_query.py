@@ -21,7 +21,7 @@ from typer.testing import CliRunner
 from contactst.cli.main import app
 from contactst._query.answer import answer
 from contactst._query.cache import load_interpolant
-from contactst._query.interpolant import INSIDE, Interpolant, build_grid
+from contactst._query.interpolant import ABOVE, BELOW, INSIDE, Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 from contactst.solver.march import AUTO_ROLLING_FROM_S
 from contactst.theory import jkr_contact_radius, jkr_depth_from_w, liquid_contact_radius
@@ -61,21 +61,56 @@ def test_held_out_fe_solves_within_one_percent(table, interp):
     # the held-out marches lie between the table's in s and contact size;
     # the few rows past a neighbouring march's largest contact are outside
     assert inside.sum() >= 20 and len(np.unique(held.s[inside])) >= 5
-    # Across the seam of growth 'auto' (a held-out march between a loading
-    # and a rolling march) the two procedures' own difference adds to the
-    # interpolation error: on the same mesh at s = 1 they differ by up to
-    # 1.9% in W near the equator (README, The model), so 2% there; 1%
-    # everywhere else.
+    # Across the seam of growth 'auto' too (a held-out march between a
+    # loading and a rolling march): the table has both procedures at the
+    # seam's s and reads each side from its own (interpolant, the growth seam).
     t = interp.grid.march_s
     j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
     seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
     assert seam.any() and (~seam & inside).sum() > 5 * (seam & inside).sum()
-    for part, tol in ((~seam, 0.01), (seam, 0.02)):
+    for part in (~seam, seam):
+        tol = 0.01
         k = inside & part
         err_d = np.abs(d[k] / held.d_over_R[k] - 1)
         err_a = np.abs(a[k] / held.a_over_R[k] - 1)
         assert err_d.max() < tol, (err_d.max(), held.s[k][err_d.argmax()])
         assert err_a.max() < tol, (err_a.max(), held.s[k][err_a.argmax()])
+
+
+def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):
+    """At the seam's s the table holds the loading march (/seam) and the
+    rolling one (/marches).  A thin-plate spline passes through its rows, so
+    just below the seam the query returns the loading march's states and at
+    the seam the rolling one's, to the grid's bilinear error (1.4e-4 in d at
+    the table's rows); and the two differ by more than that near the equator,
+    where no-slip contact remembers how it was made."""
+    seam_s = interp.seam_s
+    assert seam_s == AUTO_ROLLING_FROM_S
+    m = read_marches(table)
+    for branch, s_query in ((BELOW, seam_s * (1 - 1e-9)), (ABOVE, seam_s)):
+        rows = (m.s == seam_s) & (m.branch == branch) & (m.a_over_R > 0.02)
+        assert rows.sum() >= 60
+        d, a, code, _ = interp.evaluate(m.W_over_muR[rows], s_query)
+        assert np.all(code == INSIDE)
+        np.testing.assert_allclose(d, m.d_over_R[rows], rtol=1e-3)
+        np.testing.assert_allclose(a, m.a_over_R[rows], rtol=2e-3)
+    near_equator = (m.s == seam_s) & (m.branch == BELOW) & (m.phi_deg > 70)
+    below = interp.evaluate(m.W_over_muR[near_equator], seam_s * (1 - 1e-9))[0]
+    above = interp.evaluate(m.W_over_muR[near_equator], seam_s)[0]
+    assert np.max(np.abs(above / below - 1)) > 5e-3
+
+
+def test_the_seam_side_of_a_query_is_its_s(interp):
+    """Where a query reads the table's reach and nearest march: below the
+    seam the loading marches' (which stop at the equator), from it up the
+    rolling ones' (past it)."""
+    seam_s = interp.seam_s
+    below, above = interp.phi_limit(np.array([seam_s * (1 - 1e-9), seam_s]))
+    assert below <= 90.0 < above
+    assert interp.nearest_march(seam_s * 0.99)["phi_hi"] <= 90.0
+    assert interp.nearest_march(seam_s * 1.01)["phi_hi"] > 90.0
+    with pytest.raises(ValueError, match="growth seam"):
+        interp.layer_weights(np.nan)
 
 
 def test_table_rows_past_liquid_engulfment_are_answered(table, interp):

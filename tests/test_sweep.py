@@ -325,6 +325,39 @@ def test_files_with_the_retired_experiment_switches_still_read():
         SweepSpec.from_json(json.dumps(old | {"mesh_from_s": [[50, {"q": 1.12}]]}))
 
 
+def test_growth_auto_across_its_seam_also_marches_the_seam_by_loading(tmp_path):
+    """A grid grown by 'auto' on both sides of AUTO_ROLLING_FROM_S gets the
+    seam's s once more, grown by loading (to the equator at most), in
+    /seam and not in the triads; the query reads it as the side below the
+    seam.  One procedure throughout (or one side only): no seam marches."""
+    from contactst._query.interpolant import ABOVE, BELOW
+    from contactst._query.table import read_marches
+    from contactst.solver.options import AUTO_ROLLING_FROM_S, SolverOptions
+
+    spec = with_overrides(preset("quick"), s_values=(1.0, 2.0, 3.0), a_max=0.06, growth="auto")
+    assert spec.seam_s == AUTO_ROLLING_FROM_S == 2.0
+    assert [j.label for j in spec.jobs() if j.role == "seam"] == ["seam/000_s=2"]
+    assert spec.solver_for("seam").growth == "loading"
+    assert spec.phi_max_for("seam") <= 90.0
+    for other in (with_overrides(spec, growth="loading"), with_overrides(spec, growth="rolling"),
+                  with_overrides(spec, s_values=(2.0, 3.0)), with_overrides(spec, s_values=(0.0, 1.0))):
+        assert other.seam_s is None and other.seam_points() == []
+    path = tmp_path / "seam.h5"
+    summary = run_sweep(spec, path, jobs=1)
+    assert len(summary.finished) == 4 and not summary.not_complete
+    with h5py.File(path) as f:
+        g = f["seam/000_s=2"]
+        assert json.loads(g.attrs["solver_options"])["growth"] == "loading"
+        rolled = f["marches/001_s=2"]
+        assert json.loads(rolled.attrs["solver_options"])["growth"] == "auto"
+        assert f["triads/parameters"].shape[0] == sum(
+            int(np.isfinite(f[f"marches/{k}/W_over_muR"][()]).sum()) for k in f["marches"])
+        n_seam = int(np.isfinite(g["W_over_muR"][()]).sum())
+    rows = read_marches(path)
+    assert int(np.sum((rows.s == 2.0) & (rows.branch == BELOW))) == n_seam
+    assert set(rows.branch[rows.s == 3.0]) == {ABOVE} and set(rows.branch[rows.s == 1.0]) == {BELOW}
+
+
 def test_the_shipped_table_reads_as_the_published_preset():
     from contactst._query.table import shipped_table
 
