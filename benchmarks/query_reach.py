@@ -8,7 +8,8 @@ exempt from the fold guard) and how far the query reads it (the rows of
 query.table.read_marches).  Then the query against the held-out marches
 (the table's /holdout group: s between the table's, on a mesh shifted by
 half a ring), off the growth seam and across it (a held-out s between a
-loading and a rolling march), and one bead: R = 10 um, W = 30 mN/m,
+loading and a rolling march; also with the table read as one spline
+across the seam, without its /seam march), and one bead: R = 10 um, W = 30 mN/m,
 sigma = 10 mN/m on a gel of E = 30 kPa (s = 0.1, W/(mu R) = 0.3).
 Seconds.
 """
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import h5py
@@ -24,7 +26,7 @@ import numpy as np
 
 from contactst._query import Table
 from contactst._query.cache import load_interpolant
-from contactst._query.interpolant import INSIDE
+from contactst._query.interpolant import ABOVE, BELOW, INSIDE, Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 from contactst.solver.options import AUTO_ROLLING_FROM_S
 
@@ -32,17 +34,25 @@ BEAD = {"W": 0.03, "sigma": 0.01, "E": 30e3, "R": 10e-6}  # SI
 
 
 def march_reach(table: Path) -> dict:
+    """Per march (keyed by s; the loading march at the growth seam as
+    'seam s=...'): its reach and the query's rows of it."""
     rows = read_marches(table)
     out = {}
     with h5py.File(table, "r") as f:
-        for label, g in f["marches"].items():
+        marches = [("", "marches", label, g) for label, g in f["marches"].items()]
+        marches += [("seam s=", "seam", label, g) for label, g in f.get("seam", {}).items()]
+        for key, group, label, g in marches:
             s = float(g.attrs["s"])
             phi = np.degrees(g["phi"][()])
-            mine = rows.s == s
+            # at the seam's s the table has both sides: the /seam march is
+            # the BELOW branch's, the /marches one the ABOVE branch's
+            side = BELOW if group == "seam" or not np.any((rows.s == s) & (rows.branch == ABOVE)) \
+                else ABOVE
+            mine = (rows.s == s) & (rows.branch == side)
             tip = g["tip_states"][()] if "tip_states" in g else np.zeros(phi.size, int)
             balance = np.abs(g["Gamma_work"][()] / g["Gamma"][()] - 1)[tip > 0]
-            out[f"{s:g}"] = {
-                "label": label, "status": str(g.attrs["status"]),
+            out[f"{key}{s:g}"] = {
+                "label": f"{group}/{label}", "status": str(g.attrs["status"]),
                 "stop": str(g.attrs["failure"]),
                 "sizes": int(phi.size), "tip_sizes": int(np.sum(tip > 0)),
                 "tip_sizes_checked": int(np.isfinite(balance).sum()),
@@ -56,8 +66,18 @@ def march_reach(table: Path) -> dict:
     return out
 
 
-def held_out(table: Path) -> dict:
-    interp = load_interpolant(table)
+def one_spline(table: Path) -> Interpolant:
+    """The table read as one spline across the growth seam, without its
+    /seam marches (as before the table had them): for comparison."""
+    rows = read_marches(table)
+    seam_side = (rows.s == rows.s[rows.branch == ABOVE].min()) & (rows.branch == BELOW) \
+        if np.any(rows.branch == ABOVE) else np.zeros(rows.s.size, bool)
+    rows = rows.select(~seam_side)
+    return Interpolant(build_grid(replace(rows, branch=np.full(rows.s.size, BELOW))))
+
+
+def held_out(table: Path, interp: Interpolant | None = None) -> dict:
+    interp = interp or load_interpolant(table)
     held = read_marches(table, "holdout")
     d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
     inside = code == INSIDE
@@ -102,15 +122,19 @@ def main() -> None:
            "tip_sizes": sum(r["tip_sizes"] for r in reach.values()),
            "tip_sizes_checked": sum(r["tip_sizes_checked"] for r in reach.values()),
            "tip_energy_max": max(checked) if checked else None,
-           "held_out": held_out(table), "bead": bead(table)}
+           "held_out": held_out(table), "held_out_one_spline": held_out(table, one_spline(table)),
+           "bead": bead(table)}
     args.out.write_text(json.dumps(res, indent=1) + "\n")
     for s, r in res["reach"].items():
-        print(f"s = {s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
+        print(f"{s if s.startswith('seam') else 's = ' + s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
               f"({r['tip_sizes']} sizes tip-accepted); query to phi {r['query_phi_deg']:.1f} deg")
     h = res["held_out"]
     print(f"held out: off the seam d {h['off_seam']['max_err_d']:.2%}, a "
           f"{h['off_seam']['max_err_a']:.2%}; across it d {h['seam']['max_err_d']:.2%}, "
           f"a {h['seam']['max_err_a']:.2%}")
+    h = res["held_out_one_spline"]
+    print(f"  read as one spline across the seam: off it d {h['off_seam']['max_err_d']:.2%}; "
+          f"across it d {h['seam']['max_err_d']:.2%}, a {h['seam']['max_err_a']:.2%}")
     b = res["bead"]
     print(f"bead: s = {b['s']:.3g}, W/(mu R) = {b['W_over_muR']:.3g}: d/R {b['d_over_R']:.4f}, "
           f"a/R {b['a_over_R']:.4f}")

@@ -105,9 +105,9 @@ def fit(beads, *, E=None, mu=None, units: str = "m", thickness=None, poisson=Non
     >>> csv = resources.files("contactst.data") / "examples" / "style-like-beads.csv"
     >>> r = fit(csv, units="um", gel="A")
     >>> print(f"W = {r.W * 1e3:.3g} mN/m ({r.W_ci[0] * 1e3:.3g} to {r.W_ci[1] * 1e3:.3g})")
-    W = 59.9 mN/m (54.9 to 65.3)
+    W = 59.9 mN/m (55 to 65.3)
     >>> print(r.identifiability)
-    W = 59.9 mN/m; sigma = 37.4 mN/m, poorly constrained: its 95% interval spans a factor 2.22 (more than 2)
+    W = 59.9 mN/m; sigma = 37.4 mN/m, poorly constrained: its 95% interval spans a factor 2.21 (more than 2)
 
     The three gels with one W and sigma pin both down:
 

@@ -163,6 +163,10 @@ class Table:
     marches, holdout : tuple of March
         The finished marches of the table and the held-out ones (those the
         interpolant never sees; they test it).
+    seam : tuple of March
+        The loading marches at the s where growth 'auto' changes procedure
+        (empty for a table without one): the side of the seam below that s,
+        which the interpolant reads with the marches below it.
     provenance : dict
         The file's attributes: contactst version, git commit, library
         versions, the sweep's specification, dates.
@@ -225,6 +229,10 @@ class Table:
     @property
     def holdout(self) -> tuple[March, ...]:
         return self._group("holdout")
+
+    @property
+    def seam(self) -> tuple[March, ...]:
+        return self._group("seam")
 
     @property
     def s(self) -> np.ndarray:

@@ -449,7 +449,7 @@ def test_beads_from_held_out_fe_marches_recover_W_and_sigma(surface, W_over_sigm
     to 0.57 um.  At W/sigma = 1.5 the three smallest beads sink past the
     equator (contact lines near 98, 111 and 118 deg).  No noise: what is
     left is the query's interpolation error (< 1% in d and a on these
-    marches, 1.3% on the one across the seam of growth 'auto'), so W and
+    marches), so W and
     sigma must come back within 1%."""
     held = read_marches(shipped_table(), "holdout")
     mu, sigma = 1e3, 0.040

@@ -48,7 +48,9 @@ def private_cache(tmp_path, monkeypatch):
 
 def test_round_trip_returns_the_table_rows(table, interp):
     m = read_marches(table)
-    d, a, code, _ = interp.evaluate(m.W_over_muR, m.s)
+    # the loading march at the growth seam's s is read just below it
+    s = np.where((m.branch == BELOW) & (m.s >= interp.seam_s), m.s * (1 - 1e-9), m.s)
+    d, a, code, _ = interp.evaluate(m.W_over_muR, s)
     assert np.all(code == INSIDE)
     assert np.max(np.abs(d / m.d_over_R - 1)) < 1e-3
     assert np.max(np.abs(a / m.a_over_R - 1)) < 1e-3
@@ -498,7 +500,9 @@ def test_table_exposes_its_marches_and_provenance(table):
     assert t.path == table and Table(table).path == table
     m = read_marches(table)
     np.testing.assert_array_equal(t.s, np.unique(m.s))
-    assert len(t.marches) == t.s.size and sum(len(x) for x in t.marches) >= len(m)
+    assert len(t.marches) == t.s.size
+    assert sum(len(x) for x in t.marches + t.seam) >= len(m)
+    assert [x.s for x in t.seam] == [2.0] and t.seam[0].phi[-1] <= 90.0
     first = t.marches[0]
     assert first.s == 0.0 and first.phi.shape == first.d_over_R.shape == first.W_over_muR.shape
     assert first.status in ("complete", "partial") and "solver_options" in first.attrs
