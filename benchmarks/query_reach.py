@@ -86,8 +86,12 @@ def held_out(table: Path, interp: Interpolant | None = None) -> dict:
     seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
     err_d, err_a = np.abs(d / held.d_over_R - 1), np.abs(a / held.a_over_R - 1)
     out = {"rows": int(held.s.size), "answered": int(inside.sum())}
-    for name, part in (("off_seam", ~seam), ("seam", seam)):
+    # just above the seam: between the seam's rolling march and the next
+    above = np.isclose(t[j], interp.seam_s) & (held.s > interp.seam_s)
+    for name, part in (("off_seam", ~seam), ("seam", seam), ("above_seam", above)):
         k = inside & part
+        if not k.any():
+            continue
         i = np.argmax(np.where(k, err_d, -1))
         out[name] = {"rows": int(k.sum()), "max_err_d": float(err_d[k].max()),
                      "max_err_a": float(err_a[k].max()),

@@ -266,7 +266,10 @@ class Job:
 PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0)
 # one between each pair, roughly; s = 1.5 sits across the seam of growth
 # 'auto' (loading at s = 1, rolling at s = 2)
-PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
+HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
+# the shipped table's also tests the side just above the seam, where the
+# rolling marches' spline starts (SweepSpec.seam_points)
+PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 2.5, 4.0, 15.0, 70.0)
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 # The published loading marches (s < 2) exempt the two layers of cells
@@ -288,7 +291,7 @@ LOAD_RECORD_EVERY = 2
 # s x nu (compressible gels), on the converged mesh to the equator, over the
 # published s grid (the query interpolates in s as on the half-space).
 AXIS_S = PUBLISHED_S
-AXIS_HOLDOUT_S = PUBLISHED_HOLDOUT_S
+AXIS_HOLDOUT_S = HOLDOUT_S
 THICKNESS_VALUES = (1.0, 2.0, 5.0, 20.0, 100.0)
 HOLDOUT_THICKNESS = (1.5, 10.0)
 POISSON_VALUES = (0.3, 0.4, 0.45, 0.5)
@@ -336,7 +339,7 @@ def preset(name: str) -> SweepSpec:
         return SweepSpec(s_values=PUBLISHED_S, a_max=LOAD_A_MAX,
                          solver=SolverOptions(growth="loading", tension_samples=LOAD_TENSION,
                                               record_every=LOAD_RECORD_EVERY),
-                         holdout_s=PUBLISHED_HOLDOUT_S)
+                         holdout_s=HOLDOUT_S)
     if name in ("thickness", "poisson"):
         axis = ({"thickness_values": THICKNESS_VALUES, "holdout_thickness": HOLDOUT_THICKNESS}
                 if name == "thickness" else
