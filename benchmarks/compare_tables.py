@@ -18,13 +18,15 @@ import sys
 import h5py
 import numpy as np
 
+from contactst._sweep.grid import ROLES
+
 FIELDS = ("a_over_R", "d_over_R", "W_over_muR", "Gamma")
 
 
 def compare(a_path: str, b_path: str, rtol: float) -> bool:
     ok = True
     with h5py.File(a_path, "r") as a, h5py.File(b_path, "r") as b:
-        for role in ("marches", "holdout"):
+        for role in ROLES:
             names_a, names_b = sorted(a.get(role, {})), sorted(b.get(role, {}))
             if names_a != names_b:
                 print(f"/{role}: different marches: {names_a} vs {names_b}")

@@ -33,6 +33,8 @@ import h5py
 import numpy as np
 import psutil  # a dependency of distributed
 
+from contactst._sweep.grid import ROLES
+
 OUT = Path(__file__).with_name("dask-cluster-result.json")
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
@@ -40,7 +42,7 @@ ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THRE
 def stored(path: Path) -> int:
     try:
         with h5py.File(path, "r") as f:
-            return sum(len(f[g]) for g in ("marches", "holdout") if g in f)
+            return sum(len(f[g]) for g in ROLES if g in f)
     except OSError:  # not there yet, or being replaced
         return 0
 
@@ -49,7 +51,7 @@ def statuses(path: Path) -> dict:
     """How many marches of each status the file holds (partial: stopped
     before the reach, with the reason recorded)."""
     with h5py.File(path, "r") as f:
-        st = [str(g.attrs["status"]) for role in ("marches", "holdout") for g in f[role].values()]
+        st = [str(g.attrs["status"]) for role in ROLES if role in f for g in f[role].values()]
     return {k: st.count(k) for k in sorted(set(st))}
 
 

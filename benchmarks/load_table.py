@@ -270,10 +270,10 @@ def cost(path: Path) -> dict:
 
     def walls(p):
         return {g: [m["attrs"]["wall_time"] for m in stored_marches(p, (g,), ["phi"], attrs=True)]
-                for g in ("marches", "holdout")}
+                for g in ("marches", "holdout", "seam")}
     w, z = walls(path), walls(shipped_table())
     total = float(sum(w["marches"]) + sum(w["holdout"]))
-    zero = float(sum(z["marches"]) + sum(z["holdout"]))
+    zero = float(sum(z["marches"]) + sum(z["holdout"]) + sum(z["seam"]))
     # where it goes: below s = 2 the zero-load table's marches are the same
     # loading marches without tension samples, so their factorisations over
     # the same contact sizes are what the samples add to

@@ -132,13 +132,11 @@ def main() -> None:
     for s, r in res["reach"].items():
         print(f"{s if s.startswith('seam') else 's = ' + s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
               f"({r['tip_sizes']} sizes tip-accepted); query to phi {r['query_phi_deg']:.1f} deg")
-    h = res["held_out"]
-    print(f"held out: off the seam d {h['off_seam']['max_err_d']:.2%}, a "
-          f"{h['off_seam']['max_err_a']:.2%}; across it d {h['seam']['max_err_d']:.2%}, "
-          f"a {h['seam']['max_err_a']:.2%}")
-    h = res["held_out_one_spline"]
-    print(f"  read as one spline across the seam: off it d {h['off_seam']['max_err_d']:.2%}; "
-          f"across it d {h['seam']['max_err_d']:.2%}, a {h['seam']['max_err_a']:.2%}")
+    for key, label in (("held_out", "held out"),
+                       ("held_out_one_spline", "  read as one spline across the seam")):
+        print(label + ": " + "; ".join(
+            f"{part.replace('_', ' ')} d {h['max_err_d']:.2%}, a {h['max_err_a']:.2%}"
+            for part, h in res[key].items() if part in ("off_seam", "seam", "above_seam")))
     b = res["bead"]
     print(f"bead: s = {b['s']:.3g}, W/(mu R) = {b['W_over_muR']:.3g}: d/R {b['d_over_R']:.4f}, "
           f"a/R {b['a_over_R']:.4f}")

@@ -26,6 +26,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from contactst._sweep.grid import ROLES
+
 
 def run(preset: str, jobs: int, path: Path) -> float:
     env = os.environ | {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -53,7 +55,7 @@ def march_times(path: Path) -> dict:
 def march_count(path: Path) -> dict:
     """The marches of the file, table and held out, and how many of each status."""
     with h5py.File(path, "r") as f:
-        st = [str(g.attrs["status"]) for role in ("marches", "holdout") for g in f[role].values()]
+        st = [str(g.attrs["status"]) for role in ROLES if role in f for g in f[role].values()]
     return {"marches": len(st), "statuses": {k: st.count(k) for k in sorted(set(st))}}
 
 

@@ -38,8 +38,9 @@ fine regular (u, v) grid, cached on disk, and queries read that grid
 bilinearly: 1e5 queries take milliseconds.
 
 A further dimension.  A table over s and a layer's thickness h/R, or over
-s and Poisson's ratio nu, is a stack of such (u, v) grids, one per value of
-the further parameter, all on one (u, v) box; a query between two values
+s and Poisson's ratio nu, is a stack of such (u, v) grids (layers), one per
+value of the further parameter and side of the growth seam, all on one
+(u, v) box; a query between two values
 reads both and interpolates linearly in the coordinate t = AXIS_COORDINATE
 (R/h for a layer, so that the half-space is t = 0 and the layer's effect,
 first order in a/h for small contacts, is linear in t; nu itself for the
@@ -64,7 +65,7 @@ of its s, so the table is discontinuous at the seam's s, as the model is.
 
 Domain.  Each march covers u from its smallest to its largest contact; a
 query's u limits are interpolated linearly in v between the two marches
-around its s.  Outside them, or past the largest s, there is no table
+of its side of the seam around its s.  Outside them, or past the largest s, there is no table
 answer; `evaluate` says which limit was crossed and the nearest valid
 W/(mu R) or s.
 """
@@ -117,7 +118,8 @@ def v_limits(s):
 @dataclass
 class Grid:
     """What the cache holds: the corrections on a regular (u, v) grid, one
-    layer per value of the table's further parameter (one layer for a table
+    layer per value of the table's further parameter and side of the growth
+    seam (one layer for a table
     over s alone), and the table's per-march limits."""
 
     u: np.ndarray
@@ -202,8 +204,8 @@ def build_grid(marches) -> Grid:
     branch = np.asarray(marches.branch)
     seam_s = float(np.min(marches.s[branch == ABOVE])) if np.any(branch == ABOVE) else math.inf
     if math.isfinite(seam_s) and not np.any((branch == BELOW) & (marches.s == seam_s)):
-        raise ValueError(f"the table's branches do not meet: no march below the growth seam "
-                         f"at its s = {seam_s:g}")
+        raise ValueError(f"the table's sides of its growth seam do not meet: no loading march "
+                         f"at the seam's s = {seam_s:g} (the file's /seam group)")
     values = np.unique(getattr(marches, axis)) if axis else np.array([np.nan])
     pairs = [(b, x) for b in (BELOW, ABOVE) if np.any(branch == b) for x in values]
     layers = [marches.select((branch == b) & ((getattr(marches, axis) == x) if axis else True))
@@ -221,7 +223,9 @@ def build_grid(marches) -> Grid:
                                            if math.isfinite(seam_s) else ""))
             if not np.array_equal(np.unique(m.s), s_branch):
                 missing = ", ".join(f"{s:g}" for s in np.setdiff1d(s_branch, m.s))
-                raise ValueError(f"the table has no finished march at s = {missing} for "
+                which = (" by loading, at the growth seam (the file's /seam group)"
+                         if b == BELOW and seam_s in np.setdiff1d(s_branch, m.s) else "")
+                raise ValueError(f"the table has no finished march{which} at s = {missing} for "
                                  f"{AXIS_LABEL[axis]} = {x:g}: every value needs the same s "
                                  "grid (run the sweep again to retry it, or sweep without "
                                  "that s)")
@@ -303,8 +307,8 @@ class Interpolant:
         return np.where(np.asarray(s, float) >= self.seam_s, ABOVE, BELOW)
 
     def layer_weights(self, t, rule: str | None = None, s=None) -> np.ndarray:
-        """Weights of the layers at each t (and s), shape t.shape + (K,),
-        summing to 1 over the layers of the branch of s (branch_of; s is
+        """Weights of the layers at each t (and s), shape (t and s
+        broadcast) + (K,), summing to 1 over the layers of the branch of s (branch_of; s is
         needed only in a table with a growth seam): linear in the axis
         coordinate between the two layers around t (rule 'linear'), or the
         natural cubic spline through all of them ('cubic'); default the
@@ -438,7 +442,7 @@ class Interpolant:
         and its largest contact-line angle (deg)."""
         g = self.grid
         idx, ts = self._branches[int(self.branch_of(s))]
-        k = idx[0]
+        k = idx[np.argmin(g.axis_values[idx])] if self.axis else idx[0]  # without t: the first value
         if self.axis and t is not None:
             k = idx[int(np.argmin(np.abs(ts - self._coordinate(t))))]
         own = np.isfinite(g.march_phi_hi[k])  # the marches of s's branch

@@ -153,14 +153,17 @@ class SweepSpec:
 
     @property
     def seam_s(self) -> float | None:
-        """The s where growth 'auto' changes procedure in this grid: its
-        smallest s grown by rolling, when it also has s grown by loading
-        (None otherwise: one procedure throughout)."""
+        """The s where growth 'auto' changes procedure, AUTO_ROLLING_FROM_S,
+        when the grid has it, some s below it and another above it (so that
+        each side of the seam has marches at two s values at least to
+        interpolate between); None otherwise, and the grid is read as one
+        spline, as before there were two sides."""
         if self.solver.growth != "auto":
             return None
-        above = [s for s in self.s_values if s >= AUTO_ROLLING_FROM_S]
+        above = [s for s in self.s_values if s > AUTO_ROLLING_FROM_S]
         below = [s for s in self.s_values if s < AUTO_ROLLING_FROM_S]
-        return above[0] if above and below else None
+        has_seam = AUTO_ROLLING_FROM_S in self.s_values and above and below
+        return AUTO_ROLLING_FROM_S if has_seam else None
 
     def seam_points(self) -> list[dict]:
         """The grid's points at the seam's s, once more: each is also

@@ -70,8 +70,7 @@ def test_held_out_fe_solves_within_one_percent(table, interp):
     j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
     seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
     assert seam.any() and (~seam & inside).sum() > 5 * (seam & inside).sum()
-    for part in (~seam, seam):
-        tol = 0.01
+    for part, tol in ((~seam, 0.01), (seam, 0.005)):
         k = inside & part
         err_d = np.abs(d[k] / held.d_over_R[k] - 1)
         err_a = np.abs(a[k] / held.a_over_R[k] - 1)

@@ -23,6 +23,7 @@ from typer.testing import CliRunner
 
 from contactst.cli.main import app
 from contactst._sweep import StoreError, parse_s_values, preset, run_sweep, with_overrides
+from contactst._query.interpolant import INSIDE, Interpolant, build_grid
 from contactst._sweep.grid import SweepSpec
 
 TINY_S = (0.0, 0.316227766016838, 1.0, 2.0)  # one s that %g would round
@@ -332,15 +333,17 @@ def test_growth_auto_across_its_seam_also_marches_the_seam_by_loading(tmp_path):
     seam.  One procedure throughout (or one side only): no seam marches."""
     from contactst._query.interpolant import ABOVE, BELOW
     from contactst._query.table import read_marches
-    from contactst.solver.options import AUTO_ROLLING_FROM_S, SolverOptions
+    from contactst.solver.options import AUTO_ROLLING_FROM_S
 
     spec = with_overrides(preset("quick"), s_values=(1.0, 2.0, 3.0), a_max=0.06, growth="auto")
     assert spec.seam_s == AUTO_ROLLING_FROM_S == 2.0
     assert [j.label for j in spec.jobs() if j.role == "seam"] == ["seam/000_s=2"]
     assert spec.solver_for("seam").growth == "loading"
     assert spec.phi_max_for("seam") <= 90.0
+    # one procedure, one side only, or a side with a single s: no seam
     for other in (with_overrides(spec, growth="loading"), with_overrides(spec, growth="rolling"),
-                  with_overrides(spec, s_values=(2.0, 3.0)), with_overrides(spec, s_values=(0.0, 1.0))):
+                  with_overrides(spec, s_values=(2.0, 3.0)), with_overrides(spec, s_values=(0.0, 1.0)),
+                  with_overrides(spec, s_values=(1.0, 2.0)), with_overrides(spec, s_values=(1.0, 3.0))):
         assert other.seam_s is None and other.seam_points() == []
     path = tmp_path / "seam.h5"
     summary = run_sweep(spec, path, jobs=1)
@@ -356,6 +359,33 @@ def test_growth_auto_across_its_seam_also_marches_the_seam_by_loading(tmp_path):
     rows = read_marches(path)
     assert int(np.sum((rows.s == 2.0) & (rows.branch == BELOW))) == n_seam
     assert set(rows.branch[rows.s == 3.0]) == {ABOVE} and set(rows.branch[rows.s == 1.0]) == {BELOW}
+    # the spline passes through its rows: just below the seam the loading
+    # march's states come back, at it the rolling march's
+    interp = Interpolant(build_grid(rows))
+    assert interp.seam_s == 2.0
+    for branch, s_query in ((BELOW, 2.0 * (1 - 1e-9)), (ABOVE, 2.0)):
+        k = (rows.s == 2.0) & (rows.branch == branch)
+        d, _, code, _ = interp.evaluate(rows.W_over_muR[k], s_query)
+        assert np.all(code == INSIDE)
+        np.testing.assert_allclose(d, rows.d_over_R[k], rtol=2e-3)
+
+
+def test_a_table_without_a_seam_is_one_spline(reference):
+    """A sweep grown by one procedure has no /seam group, and its table is
+    one spline: every row on one side, no seam, layer weights without s."""
+    from contactst._query.interpolant import BELOW
+    from contactst._query.table import read_marches
+
+    with h5py.File(reference) as f:
+        assert "seam" in f and len(f["seam"]) == 0
+    rows = read_marches(reference)
+    assert set(rows.branch) == {BELOW}
+    interp = Interpolant(build_grid(rows))
+    assert interp.seam_s == np.inf
+    np.testing.assert_array_equal(interp.layer_weights(np.full(3, np.nan)), np.ones((3, 1)))
+    d, _, code, _ = interp.evaluate(rows.W_over_muR, rows.s)
+    assert np.all(code == INSIDE)
+    np.testing.assert_allclose(d, rows.d_over_R, rtol=2e-3)
 
 
 def test_the_shipped_table_reads_as_the_published_preset():
