@@ -47,6 +47,7 @@ research/past-equator-notes.md.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -179,13 +180,53 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
     return state, work, its, n_fact
 
 
+@dataclass
+class RollingStart:
+    """Where a rolling march may start other than at the seed: an
+    equilibrium at zero load (`state`, on `gel`'s mesh) with the surface
+    nodes nodes[:k] bonded (`bonds`, in order from the axis; the last is
+    the contact line, and the next surface node is a mid-side one) and the
+    work done to make it (`work`, Gamma_work), e.g. a loading march's last
+    unloaded size.  The hook for studies that continue one growth by
+    another."""
+
+    gel: Gel
+    bonds: BondedSet
+    k: int
+    state: State
+    work: float
+
+    @classmethod
+    def from_state(cls, gel: Gel, state: State, work: float) -> "RollingStart":
+        """The start at an equilibrium whose bonded nodes are the surface
+        nodes from the axis that lie on the sphere: a bonded node sits
+        exactly at the sphere's centre plus its offset, a free one off the
+        sphere (no penetration).  E.g. run_march's on_size state of a
+        loading march, with that size's Gamma_work."""
+        nodes = gel.surface_nodes
+        offsets = gel.positions(state.x, nodes) - sphere_centre(state.delta)
+        on = np.abs(np.hypot(offsets[:, 0], offsets[:, 1]) - 1.0) < 1e-9
+        k = int(np.argmin(on))  # the first surface node off the sphere
+        if k == 0 or on[k:].any() or nodes[k] < gel.mesh.p.shape[1]:
+            raise ValueError("the state's contact is not a run of bonded surface nodes from the "
+                             "axis ending at a vertex")
+        bonds = BondedSet(gel.n_nodes, gel.n_dofs, gel.fixed_dofs, gel.X)
+        bonds.bond(nodes[:k], offsets[:k])
+        return cls(gel=gel, bonds=bonds, k=k, state=state, work=float(work))
+
+
 def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
                       progress=None, on_size=None, *, thickness: float | None = None,
-                      poisson: float = 0.5) -> MarchResult:
-    """March the contact at zero load from the seed to the contact angle phi_max_deg."""
+                      poisson: float = 0.5, start: RollingStart | None = None) -> MarchResult:
+    """March the contact at zero load from the seed (or from `start`, whose
+    gel then replaces s, the mesh options, thickness and poisson) to the
+    contact angle phi_max_deg."""
     t_start = time.perf_counter()
-    gel = Gel(s, options.mesh, thickness=thickness, poisson=poisson)
-    bonds, k = seeded_contact(gel, max(options.a_seed, 1e-12))
+    if start is None:
+        gel = Gel(s, options.mesh, thickness=thickness, poisson=poisson)
+        bonds, k = seeded_contact(gel, max(options.a_seed, 1e-12))
+    else:
+        gel, bonds, k = start.gel, start.bonds, start.k
     nodes = gel.surface_nodes
     profile_nodes = nodes[gel.X[0, nodes] <= options.profile_radius]
     n_vertices = gel.mesh.p.shape[1]
@@ -195,9 +236,12 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
     tip_seen = 0
     ns = max(options.unload_samples, 1)
 
-    start = seed_state(gel, bonds, nodes[k], solve_kw)
-    state = solve_state(gel, bonds, start.x, start.delta, mode="load", load=0.0, **solve_kw)
-    work = gel.energy(state.x)  # the seed is bonded without history
+    if start is None:
+        seed = seed_state(gel, bonds, nodes[k], solve_kw)
+        state = solve_state(gel, bonds, seed.x, seed.delta, mode="load", load=0.0, **solve_kw)
+        work = gel.energy(state.x)  # the seed is bonded without history
+    else:
+        state, work = start.state, start.work
     sizes: list[ContactSize] = []
     failure = None
     phi_max = np.radians(phi_max_deg)
@@ -238,6 +282,6 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
             on_size(gel, state, sizes[-1])
         if progress is not None:
             progress(np.degrees(phi), phi_max_deg)
-    return assemble(sizes, s=s, thickness=gel.thickness, poisson=gel.poisson, n_dofs=gel.n_dofs,
+    return assemble(sizes, s=gel.s, thickness=gel.thickness, poisson=gel.poisson, n_dofs=gel.n_dofs,
                     options=march_options(gel, options.as_dict()), failure=failure,
                     wall_time=time.perf_counter() - t_start)

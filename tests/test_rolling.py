@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from contactst.solver import MeshOptions, SolverOptions, run_march
-from contactst.solver.rolling import roll_angle
+from contactst.solver.equilibrium import State
+from contactst.solver.rolling import RollingStart, roll_angle, run_rolling_march
 from contactst.theory import liquid_depth
 
 COARSE = dict(mesh=MeshOptions(q=1.15), a_seed=0.02)
@@ -30,6 +31,29 @@ def test_rolling_agrees_with_loading_below_the_equator(pair):
         fr = np.interp(np.log(a), np.log(rolled.a_over_R), np.log(getattr(rolled, field)))
         fl = np.interp(np.log(a), np.log(loaded.a_over_R), np.log(getattr(loaded, field)))
         assert np.all(np.abs(fr - fl) < tol), (field, np.exp(fr - fl) - 1)
+
+
+def test_rolling_on_from_a_loading_march(pair):
+    """A rolling march started at a loading march's last unloaded size
+    (RollingStart) carries its history: the work of both growths together
+    is the stored energy (eq 10), the contact line goes on from where it
+    was, and at s = 10 its states are those of rolling from the seed (the
+    two procedures agree there)."""
+    rolled = pair[0]
+    last = {}
+    loaded = run_march(10.0, 20.0, SolverOptions(energy_check_every=1, **COARSE),
+                       on_size=lambda gel, state, size: last.update(gel=gel, state=state))
+    start = RollingStart.from_state(last["gel"], last["state"], loaded.Gamma_work[-1])
+    on = run_rolling_march(10.0, 30.0, SolverOptions(growth="rolling", **COARSE), start=start)
+    assert on.phi.size >= 2 and on.phi[0] > loaded.phi[-1] and np.degrees(on.phi[-1]) <= 30.0
+    np.testing.assert_allclose(on.Gamma_work, on.Gamma, rtol=1e-3)
+    # Gamma at the same contact area (a power of it: read log-log)
+    gamma = np.exp(np.interp(np.log(on.area), np.log(rolled.area), np.log(rolled.Gamma)))
+    np.testing.assert_allclose(on.Gamma, gamma, rtol=3e-3)
+    # the sphere clear of the flat gel: nothing bonded to start from
+    free = State(x=last["gel"].reference_state(), delta=-1.0, load=0.0, iterations=0)
+    with pytest.raises(ValueError, match="run of bonded"):
+        RollingStart.from_state(last["gel"], free, 0.0)
 
 
 def test_rolling_work_equals_stored_energy(pair):
