@@ -531,3 +531,17 @@ def test_api_fit_refuses_ambiguous_or_bad_input(tmp_path):
         fit(csv, units="inch", gel="A")
     with pytest.raises(ValueError, match="level must be between 0 and 1"):
         fit(csv, units="um", gel="A", level=95)
+
+
+def test_beads_on_both_sides_of_the_growth_seam(surface):
+    """Beads whose s = sigma/(mu R) runs from 1.6 to 2.4 are read on both
+    sides of the growth seam at s = 2, where the table jumps (each side from
+    its own marches); without noise the fit still returns the W and sigma
+    the beads were made with, with every bead used."""
+    E, sigma, W = 3e3, 0.02, 0.01
+    R = sigma / (E / 3 * np.linspace(1.6, 2.4, 9))
+    beads, out = synthetic_beads(surface.interp, W, sigma, E, R, noise=0.0)
+    assert out.size == 0
+    r = fit_beads(beads, surface)
+    assert r.n_used == R.size
+    assert r.W == pytest.approx(W, rel=1e-3) and r.sigma == pytest.approx(sigma, rel=1e-3)
