@@ -103,13 +103,13 @@ def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):
 
 def test_the_seam_side_of_a_query_is_its_s(interp):
     """Where a query reads the table's reach and nearest march: below the
-    seam the loading marches' (which stop at the equator), from it up the
-    rolling ones' (past it)."""
+    seam the loading marches' (which end near the equator), from it up the
+    rolling ones' (well past it)."""
     seam_s = interp.seam_s
     below, above = interp.phi_limit(np.array([seam_s * (1 - 1e-9), seam_s]))
-    assert below <= 90.0 < above
-    assert interp.nearest_march(seam_s * 0.99)["phi_hi"] <= 90.0
-    assert interp.nearest_march(seam_s * 1.01)["phi_hi"] > 90.0
+    assert below + 5.0 < above
+    assert interp.nearest_march(seam_s * 0.99)["phi_hi"] == pytest.approx(below)
+    assert interp.nearest_march(seam_s * 1.01)["phi_hi"] == pytest.approx(above)
     with pytest.raises(ValueError, match="growth seam"):
         interp.layer_weights(np.nan)
 
