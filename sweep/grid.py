@@ -272,7 +272,7 @@ PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 
 HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # the shipped table's also tests the side just above the seam, where the
 # rolling marches' spline starts (SweepSpec.seam_points)
-PUBLISHED_HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 2.5, 4.0, 15.0, 70.0)
+PUBLISHED_HOLDOUT_S = tuple(sorted(HOLDOUT_S + (2.5,)))
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 # The published loading marches (s < 2) exempt the two layers of cells
