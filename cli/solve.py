@@ -19,14 +19,14 @@ def solve(
                                      help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000.")],
     phi_max: Annotated[float, typer.Option(
         "--phi-max", help="Largest contact-line polar angle on the sphere, degrees "
-                          "(90 = contact line at the equator, a/R = 1; past 90 needs "
-                          "--growth rolling or auto).")] = 90.0,
+                          "(90 = contact line at the equator, a/R = 1; well past 90 "
+                          "needs --growth rolling or auto).")] = 90.0,
     q: Annotated[Optional[float], typer.Option(
         "--mesh-ratio", help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
                              "the contact edge); default: the converged 1.06.")] = None,
     growth: Annotated[Growth, typer.Option(
         "--growth", help="How the contact grows: 'loading' (the paper's: push, then unload "
-                         "at each size; stops at the equator), 'rolling' (at zero load; "
+                         "at each size; stops within a size or so past the equator), 'rolling' (at zero load; "
                          "phi up to 170 deg allowed, the march stops where a cell at the "
                          "contact line would fold) or 'auto' (rolling from s = 2 up, "
                          "loading below).")] = Growth.loading,

@@ -30,7 +30,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         sigma/(mu R), dimensionless, in [0, 1000].
     phi_max_deg : float
         The largest contact-line polar angle on the sphere, degrees (90: the
-        equator, which growth 'loading' cannot pass).
+        equator, which growth 'loading' passes by a size or so at most).
     options : SolverOptions
         Mesh, Newton and growth options.
     progress : callable, optional
@@ -73,12 +73,9 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
                          record_every=1 if rolling else options.record_every,
                          tension_samples=0 if rolling else options.tension_samples,
                          tip_rings=0 if rolling else options.tip_rings)
-        result = run_march(s, phi_max_deg if rolling else min(phi_max_deg, MAX_PHI_DEG),
-                           chosen, progress, on_size, thickness=thickness, poisson=poisson)
+        result = run_march(s, phi_max_deg, chosen, progress, on_size, thickness=thickness,
+                           poisson=poisson)
         result.options = result.options | {"growth": "auto"}
-        if not rolling and phi_max_deg > MAX_PHI_DEG and result.failure is None:
-            result.failure = (f"growth 'auto' grows by loading below s = {AUTO_ROLLING_FROM_S:g}, "
-                              "and loading stops at the equator (90 deg)")
         return result
     if options.growth == "rolling":
         return run_rolling_march(s, phi_max_deg, options, progress, on_size,

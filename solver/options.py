@@ -52,7 +52,8 @@ class SolverOptions:
         every solve in double; 'pardiso-double' keeps it in double.  The
         results agree to round-off.
     growth : {'loading', 'rolling', 'auto'}
-        How the contact grows (GROWTH).  'loading' cannot pass the equator;
+        How the contact grows (GROWTH).  'loading' passes the equator by a
+        size or so at most (then pushing no longer closes the gap);
         'rolling' reaches past it; 'auto' rolls from s = 2 up.
     record_every : int
         Growth 'loading' (and auto's loading marches): unload and record a
@@ -132,10 +133,9 @@ def validate(s: float, phi_max_deg: float, growth: str = "loading", *,
         raise ValueError(f"s = sigma/(mu R) must be a finite number >= 0, got {s}")
     if s > S_MAX:
         raise ValueError(f"s = {s} is beyond the supported range [0, {S_MAX:g}]")
-    top = MAX_PHI_DEG if growth == "loading" else MAX_PHI_ROLLING_DEG
+    top = MAX_PHI_ROLLING_DEG
     if not math.isfinite(phi_max_deg) or not 0 < phi_max_deg <= top:
-        hint = " (a/R <= 1; growth 'rolling' reaches past the equator)" if growth == "loading" else ""
-        raise ValueError(f"largest contact angle phi must be in (0, {top:g}] degrees{hint}, "
+        raise ValueError(f"largest contact angle phi must be in (0, {top:g}] degrees, "
                          f"got {phi_max_deg}")
 
 

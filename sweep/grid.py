@@ -23,8 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
-from contactst.solver.options import (AUTO_ROLLING_FROM_S, GROWTH, MAX_PHI_DEG, S_MAX, check,
-                                      check_gel, validate)
+from contactst.solver.options import AUTO_ROLLING_FROM_S, GROWTH, S_MAX, check, check_gel, validate
 
 PARAMETERS = ("s",)  # the dimensions of a sweep over s alone (SweepSpec.parameters)
 # The optional dimensions, in this order after s: the gel layer's thickness
@@ -195,10 +194,6 @@ class SweepSpec:
             return replace(self.solver, mesh=m, growth="loading")
         return replace(self.solver, mesh=m)
 
-    def phi_max_for(self, role: str) -> float:
-        """The largest contact-line angle of a march (deg): the seam's
-        loading marches stop at the equator, as loading does."""
-        return min(self.phi_max_deg, MAX_PHI_DEG) if role == "seam" else self.phi_max_deg
 
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q

@@ -29,7 +29,7 @@ def run_point(point: dict, spec_json: str, role: str = "marches") -> dict:
     result, failure = None, None
     try:
         h = point.get("thickness", math.inf)
-        result = run_march(point["s"], spec.phi_max_for(role), spec.solver_for(role, point["s"]),
+        result = run_march(point["s"], spec.phi_max_deg, spec.solver_for(role, point["s"]),
                            thickness=None if math.isinf(h) else h,
                            poisson=point.get("poisson", 0.5))
         failure = result.failure

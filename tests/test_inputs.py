@@ -17,7 +17,7 @@ def test_bad_s_is_refused(s):
         run_march(s, 10.0)
 
 
-@pytest.mark.parametrize("phi", [0.0, -5.0, 91.0, 150.0, math.nan])
+@pytest.mark.parametrize("phi", [0.0, -5.0, 171.0, math.nan])
 def test_contact_size_out_of_reach_is_refused(phi):
     with pytest.raises(ValueError, match="phi"):
         run_march(1.0, phi)

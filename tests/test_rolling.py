@@ -82,13 +82,13 @@ def test_roll_angle_puts_the_node_on_the_sphere():
 def test_growth_is_checked():
     with pytest.raises(ValueError, match="growth"):
         run_march(1.0, 30.0, SolverOptions(growth="sliding"))
-    with pytest.raises(ValueError, match="rolling"):
-        run_march(1.0, 120.0, SolverOptions())  # loading stops at the equator
+    with pytest.raises(ValueError, match="contact angle"):
+        run_march(1.0, 175.0, SolverOptions(growth="rolling"))
 
 
 def test_auto_growth_picks_by_s():
     opts = SolverOptions(growth="auto", **COARSE)
-    low = run_march(1.0, 100.0, opts)   # loading below s = 5: never past the equator
+    low = run_march(1.0, 100.0, opts)   # loading below s = 2: here it stops before the equator
     assert low.phi.max() < np.radians(90) and low.failure  # stopped, with a reason
     assert low.load_P.max() > 0          # loaded states: the paper's procedure
     high = run_march(20.0, 20.0, opts)  # rolling from s = 5 up: no load

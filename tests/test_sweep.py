@@ -339,7 +339,6 @@ def test_growth_auto_across_its_seam_also_marches_the_seam_by_loading(tmp_path):
     assert spec.seam_s == AUTO_ROLLING_FROM_S == 2.0
     assert [j.label for j in spec.jobs() if j.role == "seam"] == ["seam/000_s=2"]
     assert spec.solver_for("seam").growth == "loading"
-    assert spec.phi_max_for("seam") <= 90.0
     # one procedure, one side only, or a side with a single s: no seam
     for other in (with_overrides(spec, growth="loading"), with_overrides(spec, growth="rolling"),
                   with_overrides(spec, s_values=(2.0, 3.0)), with_overrides(spec, s_values=(0.0, 1.0)),
