@@ -261,20 +261,24 @@ class Job:
 
 # --- presets ---------------------------------------------------------------
 
-PUBLISHED_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+BASE_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0)
 # one between each pair, roughly; s = 1.5 sits across the seam of growth
 # 'auto' (loading at s = 1, rolling at s = 2)
 HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
-# the shipped table's also tests the side just above the seam, where the
-# rolling marches' spline starts (SweepSpec.seam_points)
-PUBLISHED_HOLDOUT_S = tuple(sorted(HOLDOUT_S + (2.5,)))
+# The shipped table's loading marches pass the equator by a size or so, and
+# their last rows change fast with s; it also marches s = 1.5, so that the
+# spline below the seam has rows past the equator between s = 1 and 2, and
+# holds out s = 1.75 across the seam instead, and s = 2.5 just above it,
+# where the rolling marches' spline starts (SweepSpec.seam_points).
+PUBLISHED_S = tuple(sorted(BASE_S + (1.5,)))
+PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5}))
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 PUBLISHED_MESH = MeshOptions(r_fine=3.5)
 # The published loading marches (s < 2) exempt the two layers of cells
 # around the contact line from the fold guard (solver/guard.py; growth
 # 'auto' keeps the guard in its rolling marches): benchmarks/tip_convergence.py.
 PUBLISHED_TIP_RINGS = 2
-# The table under load: the published s grid, every march grown under load
+# The table under load: the shared s grid (BASE_S), every march grown under load
 # (growth 'loading' at every s: only it makes the fixed-contact curves) with
 # its curves pulled into tension, on the converged mesh, to a/R = LOAD_A_MAX.
 # A contact size is recorded (unloaded and pulled) at every LOAD_RECORD_EVERY-th
@@ -287,8 +291,8 @@ LOAD_TENSION = 8
 LOAD_RECORD_EVERY = 2
 # The tables over a second dimension: s x h/R (layers on a rigid base) and
 # s x nu (compressible gels), on the converged mesh to the equator, over the
-# published s grid (the query interpolates in s as on the half-space).
-AXIS_S = PUBLISHED_S
+# shared s grid (the query interpolates in s as on the half-space).
+AXIS_S = BASE_S
 AXIS_HOLDOUT_S = HOLDOUT_S
 THICKNESS_VALUES = (1.0, 2.0, 5.0, 20.0, 100.0)
 HOLDOUT_THICKNESS = (1.5, 10.0)
@@ -303,8 +307,8 @@ def preset(name: str) -> SweepSpec:
                 about 23 contact sizes per march; at s = 0 W is 2.1% above
                 JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
                 the converged mesh), to try the tool and for CI;
-    load:       the shipped table under load: the published s values and
-                held-out marches, grown under load at every s with 8
+    load:       the shipped table under load: the shared s values
+                (BASE_S: the published ones but 1.5) and held-out marches, grown under load at every s with 8
                 tension samples per contact size (the force curves of any
                 W/(mu R): query/under_load.py), on the converged mesh with
                 every second vertex recorded (about 34 contact sizes), to
@@ -312,14 +316,15 @@ def preset(name: str) -> SweepSpec:
     published:  the grid of the shipped table, at the converged default
                 ring ratio (q = 1.06: about 80 contact sizes per march to
                 the equator), to a contact-line angle of 150 deg with growth
-                'auto' (the paper's loading below s = 2, which stops at the
-                equator; rolling from s = 2 up, which passes it) and the
+                'auto' (the paper's loading below s = 2, which stops a size
+                or so past the equator; rolling from s = 2 up, which goes on
+                past it) and the
                 fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
                 the contact line's reference radius reaches about 2 R),
                 with the contact line's cells of the loading marches
                 exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
                 marches stopped by their global checks instead;
-    thickness:  the published s values x h/R = 1, 2, 5, 20, 100 (layers on
+    thickness:  the shared s values x h/R = 1, 2, 5, 20, 100 (layers on
                 a rigid base), held out the published held-out s x h/R =
                 1.5, 10, to the equator on the default mesh: the shipped
                 table over h/R (make axis-tables);
@@ -334,7 +339,7 @@ def preset(name: str) -> SweepSpec:
                                               tip_rings=PUBLISHED_TIP_RINGS),
                          holdout_s=PUBLISHED_HOLDOUT_S, phi_max=PUBLISHED_PHI_MAX)
     if name == "load":
-        return SweepSpec(s_values=PUBLISHED_S, a_max=LOAD_A_MAX,
+        return SweepSpec(s_values=BASE_S, a_max=LOAD_A_MAX,
                          solver=SolverOptions(growth="loading", tension_samples=LOAD_TENSION,
                                               record_every=LOAD_RECORD_EVERY),
                          holdout_s=HOLDOUT_S)

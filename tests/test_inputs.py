@@ -29,8 +29,8 @@ def test_cli_refuses_negative_s():
     assert "s must be" in result.output
 
 
-def test_cli_refuses_contact_past_equator():
-    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "120"])
+def test_cli_refuses_contact_past_its_reach():
+    result = CliRunner().invoke(app, ["solve", "--s", "1", "--phi-max", "175"])
     assert result.exit_code == 2
     assert "phi" in result.output
 

@@ -31,9 +31,9 @@ def held(table):
 
 
 def test_the_table_covers_the_published_s_grid(table):
-    from contactst._sweep.grid import PUBLISHED_S
+    from contactst._sweep.grid import BASE_S
 
-    np.testing.assert_allclose(table.s_values, PUBLISHED_S)
+    np.testing.assert_allclose(table.s_values, BASE_S)
 
 
 @pytest.mark.parametrize("w", W_VALUES)
