@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from matplotlib import colormaps
+
 from contactst._query.table import stored_marches
 from contactst.theory import style_depth
 
@@ -59,16 +61,18 @@ def fig_equator(table: Path):
         raise ValueError(f"{table} has no march past the equator (phi > 95 deg)")
     fig = new_figure(figsize=(13, 4))
     axes = fig.subplots(1, 3)
-    for m in marches:
+    # one colour per march, ordered by s: more marches than a cycle has colours
+    colours = colormaps["viridis"](np.linspace(0.0, 0.9, len(marches)))
+    for m, colour in zip(marches, colours):
         s, phi = m["s"], m["phi_deg"]
         jumps = [equator_jump(phi, m[k]) for k in ("d_over_R", "G", "Gamma")]
         label = f"s = {s:g}" + ("" if np.isnan(jumps[1]) else
                                 f" (step at 90°: G {100 * jumps[1]:+.2f}%, "
                                 f"d {100 * jumps[0]:+.2f}%)")
-        line, = axes[0].plot(phi, m["d_over_R"], "o", ms=3, label=label)
-        axes[0].plot(phi, style_depth(m["G"], s), "-", lw=0.8, color=line.get_color())
-        axes[1].plot(phi, m["G"] / s, "o", ms=3, color=line.get_color())
-        axes[2].plot(phi, m["Gamma"] / s, "o", ms=3, color=line.get_color())
+        axes[0].plot(phi, m["d_over_R"], "o", ms=3, color=colour, label=label)
+        axes[0].plot(phi, style_depth(m["G"], s), "-", lw=0.8, color=colour)
+        axes[1].plot(phi, m["G"] / s, "o", ms=3, color=colour)
+        axes[2].plot(phi, m["Gamma"] / s, "o", ms=3, color=colour)
     phi_t = np.linspace(0, 170, 200)
     axes[0].plot(phi_t, 1 - np.cos(np.radians(phi_t)), "k--", lw=1,
                  label="liquid: d/R = 1 − cos φ")
