@@ -29,6 +29,7 @@ from contactst._query.cache import load_interpolant
 from contactst._query.interpolant import ABOVE, BELOW, INSIDE, Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 from contactst.solver.options import AUTO_ROLLING_FROM_S
+from contactst.solver.release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 BEAD = {"W": 0.03, "sigma": 0.01, "E": 30e3, "R": 10e-6}  # SI
 
@@ -105,6 +106,36 @@ def held_out(table: Path, interp: Interpolant | None = None) -> dict:
     return out
 
 
+def equator_fit(table: Path) -> dict:
+    """How much the rows past the equator move W/(mu R) and d/R of the rows
+    before it, through the local fit that G and d come from
+    (solver.release_rate): per march that passes 90 deg, W and d of its
+    last row before the equator from all its rows, against the same fit on
+    its rows up to that one only (as a march stopped there has them)."""
+    out = {}
+    with h5py.File(table, "r") as f:
+        for group in ("marches", "seam", "holdout"):
+            for label, g in f.get(group, {}).items():
+                phi = g["phi"][()]
+                before = np.flatnonzero(phi <= np.pi / 2)
+                if before.size == phi.size or before.size < 2 * HALF_WINDOW + 1:
+                    continue
+                i = before[-1]
+                area, gamma, d_raw = g["area"][()], g["Gamma"][()], g["d_raw"][()]
+                G_cut = energy_release_rate(area[:i + 1], gamma[:i + 1])[0][-1]
+                d_cut = local_loglog_fit(area[:i + 1], d_raw[:i + 1])[0][-1]
+                out.setdefault(group, {})[label] = {
+                    "s": float(g.attrs["s"]), "phi_deg": float(np.degrees(phi[i])),
+                    "rows_past": int(phi.size - i - 1),
+                    "W_change": float(g["G"][i] / G_cut - 1),
+                    "d_change": float(g["d_over_R"][i] / d_cut - 1)}
+    rows = [r for per_group in out.values() for r in per_group.values()]
+    if rows:
+        out["max_abs_W_change"] = max(abs(r["W_change"]) for r in rows)
+        out["max_abs_d_change"] = max(abs(r["d_change"]) for r in rows)
+    return out
+
+
 def bead(table: Path) -> dict:
     r = Table(table).query(BEAD["W"], BEAD["sigma"], BEAD["R"], E=BEAD["E"])
     mu = BEAD["E"] / 3
@@ -127,7 +158,7 @@ def main() -> None:
            "tip_sizes_checked": sum(r["tip_sizes_checked"] for r in reach.values()),
            "tip_energy_max": max(checked) if checked else None,
            "held_out": held_out(table), "held_out_one_spline": held_out(table, one_spline(table)),
-           "bead": bead(table)}
+           "equator_fit": equator_fit(table), "bead": bead(table)}
     args.out.write_text(json.dumps(res, indent=1) + "\n")
     for s, r in res["reach"].items():
         print(f"{s if s.startswith('seam') else 's = ' + s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
@@ -137,6 +168,10 @@ def main() -> None:
         print(label + ": " + "; ".join(
             f"{part.replace('_', ' ')} d {h['max_err_d']:.2%}, a {h['max_err_a']:.2%}"
             for part, h in res[key].items() if part in ("off_seam", "seam", "above_seam")))
+    e = res["equator_fit"]
+    if e:
+        print(f"rows past the equator move the last row before it by up to "
+              f"{e['max_abs_W_change']:.2%} in W and {e['max_abs_d_change']:.2%} in d (the local fit)")
     b = res["bead"]
     print(f"bead: s = {b['s']:.3g}, W/(mu R) = {b['W_over_muR']:.3g}: d/R {b['d_over_R']:.4f}, "
           f"a/R {b['a_over_R']:.4f}")

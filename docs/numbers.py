@@ -9,7 +9,7 @@ and the key it comes from, so no number is typed twice and none can drift:
   result files) or HDF5 (a sweep file such as data/contactst-table.h5).
 * key: a path with "/" between the parts.  In JSON each part is a key or a
   list index ("variants/0/nnz_L").  In HDF5 it is a dataset, or a group or
-  dataset followed by "@name" for an attribute ("marches/009_s=10@status").
+  dataset followed by "@name" for an attribute ("marches/010_s=10@status").
   Reductions follow after "|", applied left to right: first, last, min, max,
   len, abs, deg (radians to degrees), pct (times 100), neg.
 * fmt: a Python format spec (".1f", ".3g", ",d"); default "g".

@@ -55,8 +55,8 @@ The growth seam.  A table grown with growth 'auto' changes procedure at
 s = AUTO_ROLLING_FROM_S (the paper's loading below, rolling at zero load
 from there up), and no-slip contact remembers how it was made: at that s
 the two procedures put W/(mu R) up to 2% apart near the equator (d within
-0.2%; research/seam/).  One spline across that step bends around it, and a
-held-out march at s = 1.5 was 1.25% off in d.  A sweep therefore also runs
+0.2%; research/seam/).  One spline across that step bends around it, and
+held-out marches across it are read the worse (benchmarks/query_reach.py).  A sweep therefore also runs
 the loading march at the seam's s (its /seam group), and the table is read
 as two branches that meet there: below the seam, the loading marches and
 that one; from it up, the rolling marches.  Each branch is a spline of its
@@ -357,7 +357,10 @@ class Interpolant:
 
     # --- reading the grid ------------------------------------------------
 
-    def _bilinear(self, values: np.ndarray, u: np.ndarray, v: np.ndarray, t, s) -> np.ndarray:
+    def _bilinear(self, fields, u: np.ndarray, v: np.ndarray, t, s) -> list[np.ndarray]:
+        """Each grid field of `fields` (U x V x K) at (u, v), bilinear in
+        (u, v) and weighted over the layers (layer_weights), which are
+        worked out once for all the fields."""
         g = self.grid
         fu = (np.clip(u, g.u[0], g.u[-1]) - g.u[0]) / (g.u[1] - g.u[0])
         fv = (np.clip(v, g.v[0], g.v[-1]) - g.v[0]) / (g.v[1] - g.v[0])
@@ -365,14 +368,16 @@ class Interpolant:
         j = np.minimum(fv.astype(int), g.v.size - 2)
         tu, tv = fu - i, fv - j
         wk = self.layer_weights(t, s=s)
-        out = 0.0
-        for k in range(values.shape[-1]):
-            if not wk[..., k].any():
-                continue
-            out = out + wk[..., k] * ((1 - tu) * (1 - tv) * values[i, j, k]
-                                      + tu * (1 - tv) * values[i + 1, j, k]
-                                      + (1 - tu) * tv * values[i, j + 1, k]
-                                      + tu * tv * values[i + 1, j + 1, k])
+        layers = [k for k in range(wk.shape[-1]) if wk[..., k].any()]
+        out = []
+        for values in fields:
+            total = 0.0
+            for k in layers:
+                total = total + wk[..., k] * ((1 - tu) * (1 - tv) * values[i, j, k]
+                                              + tu * (1 - tv) * values[i + 1, j, k]
+                                              + (1 - tu) * tv * values[i, j + 1, k]
+                                              + tu * tv * values[i + 1, j + 1, k])
+            out.append(total)
         return out
 
     def _per_march(self, values: np.ndarray, s, t, reduce=None) -> np.ndarray:
@@ -404,7 +409,7 @@ class Interpolant:
         t = self._axis_values(t, X.shape)
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(contact_line_angle(d, self._bilinear(self.grid.c_phi, u, v, t, s)))
+            return np.degrees(contact_line_angle(d, self._bilinear((self.grid.c_phi,), u, v, t, s)[0]))
 
     @property
     def s_max(self) -> float:
@@ -455,8 +460,8 @@ class Interpolant:
         """(eq (12)'s d, c_d, c_phi) read off the grid at u = ln W/(mu R), s, t."""
         X = np.exp(u)
         v = v_of(s, X)
-        return style_depth(X, s), self._bilinear(self.grid.c_d, u, v, t, s), \
-            self._bilinear(self.grid.c_phi, u, v, t, s)
+        c_d, c_phi = self._bilinear((self.grid.c_d, self.grid.c_phi), u, v, t, s)
+        return style_depth(X, s), c_d, c_phi
 
     def _phi_deg(self, u, s, t):
         """The interpolated contact-line angle (deg) at u = ln W/(mu R), s, t."""

@@ -45,7 +45,8 @@ Gamma over mu R^3, loads over mu R^2)::
                             shifted by half a ring, to test the query
     /seam/<NNN>_s=<s>       a grid grown with growth 'auto' across the s where
                             it changes procedure: the points at that s once
-                            more, grown by loading (to the equator), laid out
+                            more, grown by loading (to a size or two past
+                            the equator), laid out
                             as /marches (not in the triads): the side of the
                             seam below it (SweepSpec.seam_points)
 

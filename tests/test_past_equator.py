@@ -65,10 +65,12 @@ def test_figures_include_the_equator_crossing(past_table, tmp_path):
     assert abs(equator_jump(phi, smooth * np.where(phi > 90, 1.02, 1.0)) - 0.02) < 1e-3
 
 
-def test_past_the_equator_needs_rolling():
+def test_a_sweep_takes_contact_angles_past_the_equator():
     spec = sweep_grid.preset("quick")
-    with pytest.raises(ValueError, match="rolling"):
-        sweep_grid.with_overrides(spec, phi_max=120.0)
+    with pytest.raises(ValueError, match="contact angle"):
+        sweep_grid.with_overrides(spec, phi_max=175.0)
+    # loading takes phi_max past 90 too (it stops a size or two past it)
+    assert sweep_grid.with_overrides(spec, phi_max=120.0).phi_max_deg == 120.0
     ok = sweep_grid.with_overrides(spec, phi_max=120.0, growth="rolling")
     assert ok.phi_max_deg == 120.0 and ok.reach() == "phi = 120 deg"
     assert sweep_grid.SweepSpec.from_json(ok.to_json()) == ok

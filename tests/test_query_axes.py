@@ -79,7 +79,11 @@ def test_a_deep_layer_and_an_incompressible_gel_are_the_half_space(axis_table, h
     given = {"thickness": 100 * R} if axis == "thickness" else {"poisson": 0.5}
     a = table.query(W=X * MU * R, sigma=s * MU * R, mu=MU, R=R, outside="mask", **given)
     b = half_space.query(W=X * MU * R, sigma=s * MU * R, mu=MU, R=R, outside="mask")
-    ok = a.valid & b.valid
+    # The half-space table's loading marches pass the equator, these tables'
+    # stop before it, and a march's last rows' W depends on the rows after
+    # them through the local fit of G (by up to 1.5% at s = 1:
+    # benchmarks/query_reach.py, equator_fit): compared below 70 deg.
+    ok = a.valid & b.valid & (b.phi < 70.0)
     assert ok.sum() >= 20
     tol = 5e-3 if axis == "thickness" else 2e-3
     np.testing.assert_allclose(a.d[ok], b.d[ok], rtol=tol)
