@@ -13,11 +13,9 @@ contact size:
 
 and G = dGamma/dA (eq 11) with A = 2 pi (1 - cos phi) the contact area on the
 sphere, phi the contact line's polar angle.  Pushing cannot close the gap
-once the contact line has passed the equator, so this growth stops within a
-size or so past it: where the next touch does not converge, or, with the
-contact line's cells exempt, where the energy balance fails (at s = 0 and 1
-on the table's mesh one size past the equator is reached, at 91 and 103
-deg).
+once the contact line has passed the equator, so this growth stops a size or
+two past it: where the next touch does not converge, or, with the contact
+line's cells exempt, where the energy balance fails.
 """
 
 from __future__ import annotations

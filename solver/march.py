@@ -30,7 +30,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         sigma/(mu R), dimensionless, in [0, 1000].
     phi_max_deg : float
         The largest contact-line polar angle on the sphere, degrees (90: the
-        equator, which growth 'loading' passes by a size or so at most).
+        equator, which growth 'loading' passes by a size or two at most).
     options : SolverOptions
         Mesh, Newton and growth options.
     progress : callable, optional

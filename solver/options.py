@@ -53,7 +53,7 @@ class SolverOptions:
         results agree to round-off.
     growth : {'loading', 'rolling', 'auto'}
         How the contact grows (GROWTH).  'loading' passes the equator by a
-        size or so at most (then pushing no longer closes the gap);
+        size or two at most (then pushing no longer closes the gap);
         'rolling' reaches past it; 'auto' rolls from s = 2 up.
     record_every : int
         Growth 'loading' (and auto's loading marches): unload and record a

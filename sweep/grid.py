@@ -194,7 +194,6 @@ class SweepSpec:
             return replace(self.solver, mesh=m, growth="loading")
         return replace(self.solver, mesh=m)
 
-
     def contact_sizes_estimate(self) -> int:
         q = self.solver.mesh.q
         # the surface vertices are spaced geometrically in their reference
@@ -265,7 +264,7 @@ BASE_S = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0
 # one between each pair, roughly; s = 1.5 sits across the seam of growth
 # 'auto' (loading at s = 1, rolling at s = 2)
 HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
-# The shipped table's loading marches pass the equator by a size or so, and
+# The shipped table's loading marches pass the equator by a size or two, and
 # their last rows change fast with s; it also marches s = 1.5, so that the
 # spline below the seam has rows past the equator between s = 1 and 2, and
 # holds out s = 1.75 across the seam instead, and s = 2.5 just above it,
