@@ -19,8 +19,8 @@ def solve(
                                      help="s = sigma/(mu R), dimensionless, 0 <= s <= 1000.")],
     phi_max: Annotated[float, typer.Option(
         "--phi-max", help="Largest contact-line polar angle on the sphere, degrees "
-                          "(90 = contact line at the equator, a/R = 1; well past 90 "
-                          "needs --growth rolling or auto).")] = 90.0,
+                          "(90 = contact line at the equator, a/R = 1; loading stops a size or "
+                          "two past it, rolling goes further).")] = 90.0,
     q: Annotated[Optional[float], typer.Option(
         "--mesh-ratio", help="Ring ratio q of the graded mesh (element size ~ (q-1) a at "
                              "the contact edge); default: the converged 1.06.")] = None,

@@ -43,7 +43,8 @@ def sweep(
                         "at the equator).")] = None,
     phi_max: Annotated[Optional[float], typer.Option(
         "--phi-max", help="Largest contact-line polar angle, degrees, instead of --a-max; "
-                          "well past 90 (the equator) needs --growth rolling or auto.")] = None,
+                          "loading stops a size or two past 90 (the equator), rolling (and "
+                          "auto from s = 2 up) goes further.")] = None,
     growth: Annotated[Optional[Growth], typer.Option(
         "--growth", help="'loading' (the paper's procedure), 'rolling' (contact grown at "
                          "zero load) or 'auto' (rolling from s = 2 up); default: the "

@@ -39,7 +39,8 @@ def solve(s: float, phi_max_deg: float = MAX_PHI_DEG, *, growth: str | None = No
         sigma/(mu R), in [0, 1000].
     phi_max_deg : float, default 90
         The largest contact-line polar angle on the sphere, degrees (90: the
-        equator; beyond it needs growth 'rolling' or 'auto').
+        equator; growth 'loading' stops a size or two beyond it, 'rolling'
+        and 'auto' from s = 2 up go further).
     growth : {'loading', 'rolling', 'auto'}, optional
         The paper's loading/unloading (the default), zero-load rolling, or
         rolling from s = 2 up and loading below.

@@ -1,8 +1,9 @@
 """One march for one s = sigma/(mu R): the growth procedure picked by the options.
 
 Two procedures grow the contact from the seed, each in its own module:
-``loading`` (the paper's, under load and unloaded at every size; it stops at
-the equator) and ``rolling`` (at zero load, past the equator).  Growth
+``loading`` (the paper's, under load and unloaded at every size; it stops a
+size or two past the equator) and ``rolling`` (at zero load, further past
+it at large s).  Growth
 'auto' takes rolling from s = AUTO_ROLLING_FROM_S up, where it is the one that
 reaches past the equator, and loading below, where the two differ by how the
 no-slip contact was made (W up to 1.9% apart near the equator at s = 1).
@@ -68,7 +69,7 @@ def run_march(s: float, phi_max_deg: float = MAX_PHI_DEG,
         # Its contact line's cells stay under the guard: past the equator,
         # states accepted without it converge neither with the mesh nor in
         # their energy balance at s = 1 (benchmarks/tip_convergence.py),
-        # while the loading marches' do.
+        # while below the equator the loading marches' do.
         chosen = replace(options, growth="rolling" if rolling else "loading",
                          record_every=1 if rolling else options.record_every,
                          tension_samples=0 if rolling else options.tension_samples,

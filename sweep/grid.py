@@ -49,8 +49,9 @@ class SweepSpec:
               table's too.
     phi_max:  None, or the largest contact-line polar angle in degrees,
               which then replaces a_max as the reach (past the equator,
-              phi > 90, a/R falls again and cannot say how far to go; it
-              needs solver.growth = 'rolling').
+              phi > 90, a/R falls again and cannot say how far to go;
+              growth 'loading' stops a size or two past the equator,
+              'rolling' goes further).
     thickness_values: h/R of a gel layer on a rigid base (inf: the
               half-space), a second dimension of the grid; empty (the
               default): every march on the half-space, and no such dimension.
@@ -324,7 +325,7 @@ def preset(name: str) -> SweepSpec:
                 exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
                 marches stopped by their global checks instead;
     thickness:  the shared s values x h/R = 1, 2, 5, 20, 100 (layers on
-                a rigid base), held out the published held-out s x h/R =
+                a rigid base), held out the shared held-out s x h/R =
                 1.5, 10, to the equator on the default mesh: the shipped
                 table over h/R (make axis-tables);
     poisson:    the same over nu = 0.3, 0.4, 0.45, 0.5, held out 0.35, 0.475.

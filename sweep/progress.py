@@ -46,7 +46,7 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
            if "thickness" in spec.parameters and m.domain_radius is None else "")
         + ("" if spec.solver.growth != "auto" else
            f"\n  growth auto: the paper's loading below s = {AUTO_ROLLING_FROM_S:g} "
-           "(to the equator, or a size past it), rolling at zero load from there up"
+           "(to a size or two past the equator), rolling at zero load from there up"
            + ("" if spec.seam_s is None else
               f"; at s = {spec.seam_s:g} also by loading, the seam's other side "
               f"({len(spec.seam_points())} march(es))")),

@@ -512,6 +512,9 @@ def test_table_exposes_its_marches_and_provenance(table):
     assert sum(len(x) for x in t.marches + t.seam) >= len(m)
     assert [x.s for x in t.seam] == [2.0]
     assert json.loads(t.seam[0].attrs["solver_options"])["growth"] == "loading"
+    # below the seam every march is grown under load through the equator
+    below = [m for m in t.marches if m.s < 2.0] + list(t.seam)
+    assert len(below) >= 7 and all(m.phi[-1] > 90.0 for m in below)
     first = t.marches[0]
     assert first.s == 0.0 and first.phi.shape == first.d_over_R.shape == first.W_over_muR.shape
     assert first.status in ("complete", "partial") and "solver_options" in first.attrs

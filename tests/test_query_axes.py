@@ -82,8 +82,8 @@ def test_a_deep_layer_and_an_incompressible_gel_are_the_half_space(axis_table, h
     # The half-space table's loading marches pass the equator, these tables'
     # stop before it, and a march's last rows' W depends on the rows after
     # them through the local fit of G (by up to 1.5% at s = 1:
-    # benchmarks/query_reach.py, equator_fit): compared below 70 deg.
-    ok = a.valid & b.valid & (b.phi < 70.0)
+    # benchmarks/query_reach.py, equator_fit): compared below 70 deg there.
+    ok = a.valid & b.valid & ((b.phi < 70.0) | (s >= 2.0))
     assert ok.sum() >= 20
     tol = 5e-3 if axis == "thickness" else 2e-3
     np.testing.assert_allclose(a.d[ok], b.d[ok], rtol=tol)

@@ -91,7 +91,7 @@ def test_auto_growth_picks_by_s():
     low = run_march(1.0, 100.0, opts)   # loading below s = 2: here it stops before the equator
     assert low.phi.max() < np.radians(90) and low.failure  # stopped, with a reason
     assert low.load_P.max() > 0          # loaded states: the paper's procedure
-    high = run_march(20.0, 20.0, opts)  # rolling from s = 5 up: no load
+    high = run_march(20.0, 20.0, opts)  # rolling from s = 2 up: no load
     assert high.failure is None and np.all(high.load_P == 0)
     assert high.options["growth"] == "auto"
 
