@@ -26,9 +26,9 @@ import numpy as np
 
 from contactst._query import Table
 from contactst._query.cache import load_interpolant
-from contactst._query.interpolant import ABOVE, BELOW, INSIDE, Interpolant, build_grid
+from contactst._query.holdout import held_out as held_out_rows
+from contactst._query.interpolant import ABOVE, BELOW, Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
-from contactst.solver.options import AUTO_ROLLING_FROM_S
 from contactst.solver.release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
 
 BEAD = {"W": 0.03, "sigma": 0.01, "E": 30e3, "R": 10e-6}  # SI
@@ -79,13 +79,10 @@ def one_spline(table: Path) -> Interpolant:
 
 def held_out(table: Path, interp: Interpolant | None = None) -> dict:
     interp = interp or load_interpolant(table)
-    held = read_marches(table, "holdout")
-    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
-    inside = code == INSIDE
+    h = held_out_rows(table, interp)
+    held, inside, seam, err_d, err_a = h.rows, h.inside, h.across_seam, h.err_d, h.err_a
     t = interp.grid.march_s
     j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
-    seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
-    err_d, err_a = np.abs(d / held.d_over_R - 1), np.abs(a / held.a_over_R - 1)
     out = {"rows": int(held.s.size), "answered": int(inside.sum())}
     # just above the seam: between the seam's rolling march and the next
     above = np.isclose(t[j], interp.seam_s) & (held.s > interp.seam_s)

@@ -21,6 +21,7 @@ from typer.testing import CliRunner
 from contactst.cli.main import app
 from contactst._query.answer import answer
 from contactst._query.cache import load_interpolant
+from contactst._query.holdout import across_seam, held_out
 from contactst._query.interpolant import ABOVE, BELOW, INSIDE, Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 from contactst.solver.march import AUTO_ROLLING_FROM_S
@@ -58,25 +59,26 @@ def test_round_trip_returns_the_table_rows(table, interp):
 
 
 def test_held_out_fe_solves_within_one_percent(table, interp):
-    held = read_marches(table, "holdout")
-    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
-    inside = code == INSIDE
+    h = held_out(table, interp)
+    held, inside, seam = h.rows, h.inside, h.across_seam
     # the held-out marches lie between the table's in s and contact size;
     # the few rows past a neighbouring march's largest contact are outside
     assert inside.sum() >= 20 and len(np.unique(held.s[inside])) >= 5
     # Across the seam of growth 'auto' too (a held-out march between a
     # loading and a rolling march): the table has both procedures at the
     # seam's s and reads each side from its own (interpolant, the growth seam).
-    t = interp.grid.march_s
-    j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
-    seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
     assert seam.any() and (~seam & inside).sum() > 5 * (seam & inside).sum()
     for part, tol in ((~seam, 0.01), (seam, 0.005)):
         k = inside & part
-        err_d = np.abs(d[k] / held.d_over_R[k] - 1)
-        err_a = np.abs(a[k] / held.a_over_R[k] - 1)
-        assert err_d.max() < tol, (err_d.max(), held.s[k][err_d.argmax()])
-        assert err_a.max() < tol, (err_a.max(), held.s[k][err_a.argmax()])
+        assert h.err_d[k].max() < tol, (h.err_d[k].max(), held.s[k][h.err_d[k].argmax()])
+        assert h.err_a[k].max() < tol, (h.err_a[k].max(), held.s[k][h.err_a[k].argmax()])
+
+
+def test_across_seam_is_between_a_march_below_it_and_one_at_or_above_it():
+    march_s = np.array([0.0, 1.0, 1.5, 2.0, 3.0])
+    s = np.array([0.5, 1.2, 1.75, 2.0, 2.5, 3.0])
+    np.testing.assert_array_equal(across_seam(march_s, s, seam_s=2.0),
+                                  [False, False, True, False, False, False])
 
 
 def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):

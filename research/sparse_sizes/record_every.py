@@ -32,7 +32,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from contactst._query.interpolant import INSIDE, Interpolant, build_grid
+from contactst._query.holdout import held_out
+from contactst._query.interpolant import Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 from contactst.solver.options import AUTO_ROLLING_FROM_S
 from contactst.solver.release_rate import HALF_WINDOW, energy_release_rate, local_loglog_fit
@@ -77,16 +78,10 @@ def held_out_errors(table: Path) -> dict:
     """The query from `table` against its held-out marches: max and median
     relative errors in d and a, over the contacts it answers, off the growth
     seam and across it."""
-    interp = Interpolant(build_grid(read_marches(table)))
-    held = read_marches(table, "holdout")
-    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s)
-    inside = code == INSIDE
-    t = interp.grid.march_s
-    j = np.clip(np.searchsorted(t, held.s, side="right") - 1, 0, t.size - 2)
-    seam = (t[j] < AUTO_ROLLING_FROM_S) & (t[j + 1] >= AUTO_ROLLING_FROM_S)
-    loading = held.s < AUTO_ROLLING_FROM_S
-    err_d, err_a = np.abs(d / held.d_over_R - 1), np.abs(a / held.a_over_R - 1)
-    out = {"answered": int(inside.sum()), "rows": int(held.s.size)}
+    h = held_out(table, Interpolant(build_grid(read_marches(table))))
+    inside, seam, err_d, err_a = h.inside, h.across_seam, h.err_d, h.err_a
+    loading = h.rows.s < AUTO_ROLLING_FROM_S
+    out = {"answered": int(inside.sum()), "rows": int(h.rows.s.size)}
     for name, part in (("below_seam_off_it", loading & ~seam), ("seam", seam)):
         k = inside & part
         out[name] = {"rows": int(k.sum()), "max_err_d": float(err_d[k].max()),
