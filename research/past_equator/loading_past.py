@@ -12,7 +12,8 @@ and Gamma at the table's own rows from 60 deg up (the finer march read at
 each row's phi, linearly in phi between its sizes), and d and phi at each
 row's W (what a query answers; the finer march read linearly in ln W);
 None past the finer march's reach.  Results go to results/loading-past/
-(--reuse compares the saved finer marches again).
+(--reuse compares the saved finer marches again).  At s = 0 it also gives
+W/(mu R) at the equator (a/R = 1) over JKR's, on both meshes.
 """
 from __future__ import annotations
 
@@ -27,10 +28,13 @@ from pathlib import Path
 import h5py
 import numpy as np
 from joblib import Parallel, delayed
+from scipy.interpolate import PchipInterpolator
+from scipy.optimize import brentq
 
 from contactst._query.table import shipped_table
 from contactst._sweep.grid import preset
 from contactst.solver import run_march
+from contactst.theory import jkr_contact_radius
 
 HERE = Path(__file__).parent
 OUT = HERE / "results" / "loading-past"
@@ -77,6 +81,20 @@ def compare(coarse: dict, fine: dict, from_deg: float = 60.0) -> list[dict]:
     return rows
 
 
+def at_equator_vs_jkr(march: dict) -> dict | None:
+    """s = 0: W/(mu R) where the contact line reaches the equator (a/R = 1;
+    ln W read by a monotone cubic in phi through the march's sizes from 60
+    deg), over JKR's W at a = R, and a/R = 1 over JKR's a at that W."""
+    phi, W = np.asarray(march["phi"]), np.asarray(march["W_over_muR"])
+    k = phi >= np.radians(60.0)
+    if phi[-1] < np.pi / 2 or k.sum() < 3:
+        return None
+    w90 = float(np.exp(PchipInterpolator(phi[k], np.log(W[k]))(np.pi / 2)))
+    w_jkr = brentq(lambda w: float(jkr_contact_radius(w)) - 1.0, 1e-6, 10.0)
+    return {"W_over_muR": w90, "W_over_jkr": w90 / w_jkr,
+            "a_over_jkr": 1.0 / float(jkr_contact_radius(w90))}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--s", type=float, nargs="+", default=[0.0, 0.1, 0.3, 1.0])
@@ -100,6 +118,10 @@ def main() -> None:
             "table_reach_deg": float(np.degrees(table["phi"][-1])),
             "fine_reach_deg": float(np.degrees(fine["phi"][-1])), "fine_stop": fine["stop"],
             "fine_wall_s": fine["wall_s"], "rows": compare(table, fine)}
+        if s == 0:
+            summary["0"]["equator_vs_jkr"] = {"table": at_equator_vs_jkr(table),
+                                              f"q={args.q:g}": at_equator_vs_jkr(fine)}
+            print(f"  at the equator against JKR: {summary['0']['equator_vs_jkr']}")
         print(f"s = {s:g}: table to {summary[f'{s:g}']['table_reach_deg']:.1f} deg, "
               f"q = {args.q:g} to {summary[f'{s:g}']['fine_reach_deg']:.1f} deg")
         for r in summary[f"{s:g}"]["rows"]:
