@@ -36,10 +36,10 @@ from contactst._fit.core import fit_beads
 from contactst._fit.surface import Surface
 from contactst._fit.synthetic import synthetic_beads
 from contactst._query.cache import load_interpolant
-from contactst._query.interpolant import INSIDE, Interpolant, build_grid
+from contactst._query.holdout import held_out
+from contactst._query.interpolant import Interpolant, build_grid
 from contactst._query.table import read_marches, shipped_table
 
-ROLLING_FROM_S = 2.0  # growth 'auto': loading below, rolling from here
 # name: (description, coordinate)
 ALTERNATIVES = {"thickness": {"inv_h": ("R/h", lambda h: 1.0 / np.asarray(h, float)),
                               "log_h": ("ln h/R", lambda h: np.log(np.asarray(h, float)))},
@@ -55,15 +55,9 @@ NOISE, SEEDS = 0.03, 20
 
 
 def held_out_errors(interp: Interpolant, table: Path, axis: str) -> dict:
-    held = read_marches(table, "holdout")
+    h = held_out(table, interp)
+    held, inside, seam, err_d, err_a = h.rows, h.inside, h.across_seam, h.err_d, h.err_a
     t = getattr(held, axis)
-    d, a, code, _ = interp.evaluate(held.W_over_muR, held.s, t)
-    inside = code == INSIDE
-    s_tab = interp.grid.march_s
-    j = np.clip(np.searchsorted(s_tab, held.s, side="right") - 1, 0, s_tab.size - 2)
-    seam = (s_tab[j] < ROLLING_FROM_S) & (s_tab[j + 1] >= ROLLING_FROM_S)
-    err_d = np.abs(d / held.d_over_R - 1)
-    err_a = np.abs(a / held.a_over_R - 1)
     marches = []
     for s, x in sorted({(float(s), float(x)) for s, x in zip(held.s, t)}):
         m = (held.s == s) & (t == x)

@@ -41,11 +41,12 @@ class HeldOut:
 
 def held_out(table: Path, interp: Interpolant | None = None) -> HeldOut:
     """The query (the table's own interpolant, or `interp`) at every row of
-    the held-out marches of a table over s alone, at that row's W/(mu R)
-    and s."""
+    the table's held-out marches, at that row's W/(mu R) and s (and its
+    value of the table's further parameter, h/R or nu, if it spans one)."""
     interp = interp or load_interpolant(table)
     rows = read_marches(table, "holdout")
-    d, a, code, _ = interp.evaluate(rows.W_over_muR, rows.s)
+    t = getattr(rows, interp.axis) if interp.axis else None
+    d, a, code, _ = interp.evaluate(rows.W_over_muR, rows.s, t)
     return HeldOut(rows=rows, d_over_R=d, a_over_R=a, inside=code == INSIDE,
                    err_d=np.abs(d / rows.d_over_R - 1), err_a=np.abs(a / rows.a_over_R - 1),
                    across_seam=across_seam(interp.grid.march_s, rows.s))

@@ -14,7 +14,7 @@ import contactst
 from contactst._fit import fit
 from contactst._fit.synthetic import synthetic_beads
 from contactst._query import Table
-from contactst._query.interpolant import INSIDE
+from contactst._query.holdout import held_out
 from contactst._query.table import read_marches, shipped_table
 from contactst.cli.main import app
 
@@ -33,13 +33,9 @@ def half_space():
 
 
 def held_out_errors(axis, table):
-    held = read_marches(table.path, "holdout")
-    d, a, code, _ = table.interpolant.evaluate(held.W_over_muR, held.s, getattr(held, axis))
-    inside = code == INSIDE
-    s_tab = table.interpolant.grid.march_s
-    j = np.clip(np.searchsorted(s_tab, held.s, side="right") - 1, 0, s_tab.size - 2)
-    seam = (s_tab[j] < ROLLING_FROM_S) & (s_tab[j + 1] >= ROLLING_FROM_S)
-    return held, inside, seam, np.abs(d / held.d_over_R - 1), np.abs(a / held.a_over_R - 1)
+    h = held_out(table.path, table.interpolant)
+    assert table.interpolant.axis == axis
+    return h.rows, h.inside, h.across_seam, h.err_d, h.err_a
 
 
 def test_held_out_marches_within_one_percent(axis_table):
