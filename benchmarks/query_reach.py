@@ -113,6 +113,8 @@ def equator_fit(table: Path) -> dict:
     with h5py.File(table, "r") as f:
         for group in ("marches", "seam", "holdout"):
             for label, g in f.get(group, {}).items():
+                if "G" not in g:
+                    continue  # a failed march: no rows
                 phi = g["phi"][()]
                 before = np.flatnonzero(phi <= np.pi / 2)
                 if before.size == phi.size or before.size < 2 * HALF_WINDOW + 1:
@@ -158,7 +160,8 @@ def main() -> None:
            "equator_fit": equator_fit(table), "bead": bead(table)}
     args.out.write_text(json.dumps(res, indent=1) + "\n")
     for s, r in res["reach"].items():
-        print(f"{s if s.startswith('seam') else 's = ' + s}: march to a/R {r['a_over_R']:.3f}, phi {r['phi_deg']:.1f} deg "
+        print(f"{s if s.startswith('seam') else 's = ' + s}: march to a/R {r['a_over_R']:.3f}, "
+              f"phi {r['phi_deg']:.1f} deg "
               f"({r['tip_sizes']} sizes tip-accepted); query to phi {r['query_phi_deg']:.1f} deg")
     for key, label in (("held_out", "held out"),
                        ("held_out_one_spline", "  read as one spline across the seam")):
@@ -168,7 +171,8 @@ def main() -> None:
     e = res["equator_fit"]
     if e:
         print(f"rows past the equator move the last row before it by up to "
-              f"{e['max_abs_W_change']:.2%} in W and {e['max_abs_d_change']:.2%} in d (the local fit)")
+              f"{e['max_abs_W_change']:.2%} in W and {e['max_abs_d_change']:.2%} in d "
+              "(the local fit)")
     b = res["bead"]
     print(f"bead: s = {b['s']:.3g}, W/(mu R) = {b['W_over_muR']:.3g}: d/R {b['d_over_R']:.4f}, "
           f"a/R {b['a_over_R']:.4f}")

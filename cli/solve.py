@@ -26,8 +26,8 @@ def solve(
                              "the contact edge); default: the converged 1.06.")] = None,
     growth: Annotated[Growth, typer.Option(
         "--growth", help="How the contact grows: 'loading' (the paper's: push, then unload "
-                         "at each size; stops a size or two past the equator), 'rolling' (at zero load; "
-                         "phi up to 170 deg allowed, the march stops where a cell at the "
+                         "at each size; stops a size or two past the equator), 'rolling' "
+                         "(at zero load; phi up to 170 deg allowed, the march stops where a cell at the "
                          "contact line would fold) or 'auto' (rolling from s = 2 up, "
                          "loading below).")] = Growth.loading,
     thickness: Annotated[Optional[float], typer.Option(

@@ -20,8 +20,8 @@ def sweep(
         "--preset", help="Grid and mesh: 'quick' (5 s values, coarse mesh, a/R <= 0.5, "
                          "~10 s on 2 cores), 'published' (the shipped table's grid, "
                          "converged mesh), 'load' (the shipped table under load: the "
-                         "shared s grid (published's but 1.5) grown under load with tension samples, to "
-                         "a/R = 0.5), 'thickness' (that s grid x 5 h/R from 1 to 100, "
+                         "shared s grid (published's but 1.5) grown under load with tension "
+                         "samples, to a/R = 0.5), 'thickness' (that s grid x 5 h/R from 1 to 100, "
                          "layers on a rigid base) or 'poisson' (that s grid x nu = 0.3, "
                          "0.4, 0.45, 0.5).")
     ] = Preset.published,

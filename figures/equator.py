@@ -10,7 +10,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
 from matplotlib import colormaps
 
 from contactst._query.table import stored_marches

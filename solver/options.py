@@ -9,7 +9,9 @@ from . import retired
 from .mesh import MeshOptions
 
 MAX_PHI_DEG = 90.0  # the paper's reach: the contact line at the equator
-MAX_PHI_ROLLING_DEG = 170.0  # zero-load growth (rolling.py) continues past it
+# The largest phi_max a march takes, whatever its growth (loading stops a
+# size or two past the equator; rolling may go on).
+PHI_MAX_CEILING_DEG = 170.0
 AUTO_ROLLING_FROM_S = 2.0  # growth 'auto': rolling from this s up, loading below
 S_MAX = 1000.0
 MIN_THICKNESS = 0.1  # h/R: 50 times the innermost ring of the default mesh
@@ -133,9 +135,9 @@ def validate(s: float, phi_max_deg: float, growth: str = "loading", *,
         raise ValueError(f"s = sigma/(mu R) must be a finite number >= 0, got {s}")
     if s > S_MAX:
         raise ValueError(f"s = {s} is beyond the supported range [0, {S_MAX:g}]")
-    top = MAX_PHI_ROLLING_DEG
-    if not math.isfinite(phi_max_deg) or not 0 < phi_max_deg <= top:
-        raise ValueError(f"largest contact angle phi must be in (0, {top:g}] degrees, "
+    if not math.isfinite(phi_max_deg) or not 0 < phi_max_deg <= PHI_MAX_CEILING_DEG:
+        raise ValueError(f"largest contact angle phi must be in (0, {PHI_MAX_CEILING_DEG:g}] "
+                         "degrees, "
                          f"got {phi_max_deg}")
 
 

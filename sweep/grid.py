@@ -308,8 +308,9 @@ def preset(name: str) -> SweepSpec:
                 JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
                 the converged mesh), to try the tool and for CI;
     load:       the shipped table under load: the shared s values
-                (BASE_S: the published ones but 1.5) and held-out marches, grown under load at every s with 8
-                tension samples per contact size (the force curves of any
+                (BASE_S: the published ones but 1.5) and held-out marches,
+                grown under load at every s with 8 tension samples per
+                contact size (the force curves of any
                 W/(mu R): query/under_load.py), on the converged mesh with
                 every second vertex recorded (about 34 contact sizes), to
                 a/R = 0.5;
@@ -317,10 +318,10 @@ def preset(name: str) -> SweepSpec:
                 ring ratio (q = 1.06: about 80 contact sizes per march to
                 the equator), to a contact-line angle of 150 deg with growth
                 'auto' (the paper's loading below s = 2, which stops a size
-                or so past the equator; rolling from s = 2 up, which goes on
-                past it) and the
-                fine zone out to 3.5 R (PUBLISHED_MESH: past the equator
-                the contact line's reference radius reaches about 2 R),
+                or two past the equator; rolling from s = 2 up, which goes
+                on past it) and the fine zone out to 3.5 R (PUBLISHED_MESH:
+                past the equator the contact line's reference radius
+                reaches about 2 R),
                 with the contact line's cells of the loading marches
                 exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
                 marches stopped by their global checks instead;

@@ -25,13 +25,12 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-import h5py
 import numpy as np
 from joblib import Parallel, delayed
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from contactst._query.table import shipped_table
+from contactst._query.table import shipped_table, stored_marches
 from contactst._sweep.grid import preset
 from contactst.solver import run_march
 from contactst.theory import jkr_contact_radius
@@ -52,9 +51,8 @@ def fine_march(s: float, q: float) -> dict:
 
 
 def table_march(s: float) -> dict:
-    with h5py.File(shipped_table(), "r") as f:
-        g = next(g for g in f["marches"].values() if g.attrs["s"] == s)
-        return {k: g[k][()] for k in ("phi", "W_over_muR", "d_over_R", "Gamma")}
+    names = ("phi", "W_over_muR", "d_over_R", "Gamma")
+    return next(m for m in stored_marches(shipped_table(), names=names) if m["s"] == s)
 
 
 def compare(coarse: dict, fine: dict, from_deg: float = 60.0) -> list[dict]:
