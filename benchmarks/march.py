@@ -3,10 +3,14 @@ core, with where the time goes.
 
     python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--linear-solver auto]
                                [--record-every 1] [--energy-check-every 4]
-                               [--growth loading] [--r-fine 1.6] [--out FILE.json]
+                               [--growth loading] [--r-fine 1.6 | --published-mesh]
+                               [--tip-rings 0] [--out FILE.json]
 
 (--growth rolling --r-fine 3.5 --phi-max 150 is a march of the published
-table from s = 2 up; --growth auto picks as the table does.)
+table from s = 2 up, on the default mesh with its fine zone to 3.5 R;
+--published-mesh is the table's own mesh, which also has fewer unknowns
+where the field is smooth; --growth auto --tip-rings 2 grows as the table
+does.)
 
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
@@ -24,9 +28,11 @@ import json
 import pstats
 import resource
 import time
+from dataclasses import replace
 
 import numpy as np
 
+from contactst._sweep.grid import PUBLISHED_MESH
 from contactst.solver import MeshOptions, SolverOptions, linalg, run_march
 from contactst.solver.bulk import Bulk
 from contactst.solver.equilibrium import _MarchPattern
@@ -59,14 +65,25 @@ def main() -> None:
                     help="unloading samples (the energy check) at every n-th size (1: all)")
     ap.add_argument("--growth", default=SolverOptions().growth,
                     choices=("loading", "rolling", "auto"))
-    ap.add_argument("--r-fine", type=float, default=MeshOptions().r_fine,
-                    help="the fine zone's radius over R (the published table: 3.5)")
+    ap.add_argument("--r-fine", type=float, default=None,
+                    help=f"the fine zone's radius over R (default {MeshOptions().r_fine}; "
+                         "the published table's: 3.5)")
+    ap.add_argument("--published-mesh", action="store_true",
+                    help="the published table's mesh (sweep/grid.py PUBLISHED_MESH), at --q")
+    ap.add_argument("--tip-rings", type=int, default=SolverOptions().tip_rings,
+                    help="cell layers around the contact line exempt from the fold guard "
+                         "(the published table's loading marches: 2)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
 
-    opts = SolverOptions(mesh=MeshOptions(q=args.q, r_fine=args.r_fine),
-                         linear_solver=args.linear_solver, growth=args.growth,
-                         record_every=args.record_every,
+    if args.published_mesh:
+        if args.r_fine is not None:
+            ap.error("--published-mesh sets the fine zone's radius; drop --r-fine")
+        mesh = replace(PUBLISHED_MESH, q=args.q)
+    else:
+        mesh = MeshOptions(q=args.q, r_fine=args.r_fine or MeshOptions().r_fine)
+    opts = SolverOptions(mesh=mesh, linear_solver=args.linear_solver, growth=args.growth,
+                         record_every=args.record_every, tip_rings=args.tip_rings,
                          energy_check_every=args.energy_check_every)
     prof = cProfile.Profile()
     t0 = time.perf_counter()
@@ -85,7 +102,7 @@ def main() -> None:
     }
     report = {
         "s": args.s, "q": args.q, "phi_max_deg": args.phi_max, "growth": args.growth,
-        "r_fine": args.r_fine,
+        "r_fine": mesh.r_fine, "mesh": mesh.as_dict(), "tip_rings": args.tip_rings,
         "linear_solver": linalg.LinearSolver(args.linear_solver).backend,
         "unknowns": int(result.n_dofs), "contact_sizes": int(result.phi.size),
         "newton_iterations": int(result.newton_iterations.sum()),

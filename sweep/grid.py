@@ -273,7 +273,16 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 PUBLISHED_S = tuple(sorted(BASE_S + (1.5,)))
 PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5}))
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
-PUBLISHED_MESH = MeshOptions(r_fine=3.5)
+# The published table's mesh: the fine zone out to 3.5 R, and fewer unknowns
+# where the field is smooth (about 30% fewer; the marches' W/(mu R) and d/R
+# within 0.1% of the fuller mesh's, their reach unchanged:
+# research/mesh_economy/).  The innermost 16 rings
+# go (r_inner 5.1e-3 R, half the seed contact, on the same ring radii, so
+# the contact sizes stay where they were), the angular divisions grow by
+# 1.4 from the surface (8 instead of 10, the first one within 3%), and the
+# far field's rings may grow by up to 1.6.
+PUBLISHED_MESH = MeshOptions(r_fine=3.5, r_inner=MeshOptions().r_inner * MeshOptions().q ** 16,
+                             angle_growth=1.4, q_far=1.6)
 # The published loading marches (s < 2) exempt the two layers of cells
 # around the contact line from the fold guard (solver/guard.py; growth
 # 'auto' keeps the guard in its rolling marches): benchmarks/tip_convergence.py.
@@ -319,7 +328,8 @@ def preset(name: str) -> SweepSpec:
                 the equator), to a contact-line angle of 150 deg with growth
                 'auto' (the paper's loading below s = 2, which stops a size
                 or two past the equator; rolling from s = 2 up, which goes
-                on past it) and the fine zone out to 3.5 R (PUBLISHED_MESH:
+                on past it) and the fine zone out to 3.5 R, with fewer
+                unknowns where the field is smooth (PUBLISHED_MESH:
                 past the equator the contact line's reference radius
                 reaches about 2 R),
                 with the contact line's cells of the loading marches
