@@ -102,16 +102,18 @@ def load_table(tmp_path_factory):
 
 def test_a_stored_march_reads_back_as_it_was_computed(load_table):
     from contactst._sweep.store import read_march
-    from contactst.solver import MeshOptions, SolverOptions, run_march
+    from contactst.solver import SolverOptions, run_march
 
     import math
 
     stored = read_march(load_table, "marches/000_s=0")
-    from contactst._sweep.grid import PUBLISHED_TIP_RINGS
+    from dataclasses import replace
+
+    from contactst._sweep.grid import PUBLISHED_MESH, PUBLISHED_TIP_RINGS
 
     # the sweep's march: the published preset's options at q = 1.15, to a/R = 0.3
     live = run_march(0.0, math.degrees(math.asin(0.3)),
-                     SolverOptions(mesh=MeshOptions(q=1.15, r_fine=3.5), tension_samples=8,
+                     SolverOptions(mesh=replace(PUBLISHED_MESH, q=1.15), tension_samples=8,
                                    tip_rings=PUBLISHED_TIP_RINGS))
     assert stored.phi.size == live.phi.size
     for name in ("a_over_R", "G", "Gamma", "unload_delta", "unload_P", "tension_delta", "tension_P"):

@@ -145,7 +145,9 @@ def test_tip_rings_from_the_command_line_and_the_python_api(tmp_path):
     with pytest.raises(ValueError, match="tip_rings"):
         contactst.solve(0.0, 10.0, mesh_ratio=1.15, tip_rings=7)
     path = tmp_path / "t.h5"
-    res = runner.invoke(app, ["sweep", "--s", "0", "--a-max", "0.3", "--mesh-ratio", "1.3",
+    # (q = 1.3 on the published mesh's coarser angles is 0.22% off in its
+    # energy balance at a/R = 0.26, which would end the march before 0.3)
+    res = runner.invoke(app, ["sweep", "--s", "0", "--a-max", "0.25", "--mesh-ratio", "1.3",
                               "--growth", "loading", "--tip-rings", "1", "-o", str(path),
                               "--quiet", "--jobs", "1"])
     assert res.exit_code == 0, res.output

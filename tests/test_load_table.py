@@ -87,8 +87,11 @@ def test_at_zero_load_the_curve_passes_through_the_zero_load_table(table, s, rto
         if zero["a_over_R"][k] > 0.4:
             break
         c = table.march_curve(i, zero["G"][k])
-        if zero["a_over_R"][k] < c.a_over_R[0]:
-            continue  # a zero-load contact smaller than the curve's first state
+        if zero["a_over_R"][k] <= c.a_over_R[0] * (1 + 1e-6):
+            # a zero-load contact smaller than the curve's first state, or
+            # that state itself (its P = 0 is the curve's end, not between
+            # two of its states)
+            continue
         # the curve's points are contact sizes 12% apart: P = 0 between them
         # on a cubic spline in a (a straight line is 0.6% off in a at s = 0)
         a0, d0 = c.at_zero_load()

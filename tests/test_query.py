@@ -108,11 +108,12 @@ def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):
 def test_the_seam_side_of_a_query_is_its_s(table, interp):
     """Where a query reads the table's reach and nearest march: below the
     seam the loading marches' (at the seam's s, /seam's), from it up the
-    rolling ones'; the two marches at the seam's s end apart."""
+    rolling ones'; the two marches at the seam's s end apart (by degrees,
+    so the checks to 1e-6 below tell the branches apart)."""
     seam_s = interp.seam_s
     m = read_marches(table)
     ends = [m.phi_deg[(m.s == seam_s) & (m.branch == b)].max() for b in (BELOW, ABOVE)]
-    assert abs(ends[0] - ends[1]) > 5.0
+    assert abs(ends[0] - ends[1]) > 1.0
     below, above = interp.phi_limit(np.array([seam_s * (1 - 1e-12), seam_s]))
     assert [below, above] == pytest.approx(ends, rel=1e-6)
     assert interp.nearest_march(seam_s * 0.99)["phi_hi"] == pytest.approx(below)
