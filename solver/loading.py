@@ -278,8 +278,15 @@ def _tension_curve(gel: Gel, bonds: BondedSet, unloaded: State, stroke: float, m
     return deltas, loads, its, n_fact
 
 
+# Path-following sub-steps a touch may take.  A touch that needs them at all
+# needs at most five (s = 0 to 100, the published mesh); the march's last
+# touch, which pushing cannot make once the contact line has passed the
+# equator, spends all of them before the march stops.
+TOUCH_MAX_SUBSTEPS = 20
+
+
 def _touch(gel: Gel, bonds: BondedSet, node: int, start: State, guess, lu,
-           solve_kw: dict, max_substeps: int = 60) -> State:
+           solve_kw: dict, max_substeps: int = TOUCH_MAX_SUBSTEPS) -> State:
     """The loading state at which `node` touches the sphere.
 
     First from `guess` (predicted along the fixed-contact path), with `lu`
