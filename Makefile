@@ -7,6 +7,7 @@
 #   make query-grid  the query's grid file beside the table, from the table as it is
 #   make bench     march benchmark       make bench-sweep / bench-query
 #   make bench-profile  the march before/after, with its figure
+#   make bench-published-mesh  a march of the published table on its mesh and on the fuller one
 #   make bench-peer  the flat punch against NGSolve (needs the bench extra)
 PYTHON ?= python
 CONTACTST ?= contactst
@@ -26,7 +27,7 @@ THICKNESS_WORK := data/.contactst-thickness-table.work.h5
 POISSON_TABLE := data/contactst-poisson-table.h5
 POISSON_WORK := data/.contactst-poisson-table.work.h5
 
-.PHONY: install test slow bench bench-profile bench-sweep bench-query bench-peer table table-check bench-pull-off load-table \
+.PHONY: install test slow bench bench-profile bench-published-mesh bench-sweep bench-query bench-peer table table-check bench-pull-off load-table \
 	bench-load-table bench-fit-curve axis-tables bench-query-axes \
 	query-grid figures docs
 
@@ -57,6 +58,17 @@ bench-profile:
 	  "PARDISO, factor in single, refined in double (now)=benchmarks/march-result.json" \
 	  --out docs/figures/march-profile.png
 	$(PYTHON) benchmarks/factor_precision.py --out benchmarks/factor-precision-result.json
+
+# One march of the published table (s = 1, grown as the table grows it, to
+# the equator) on the default mesh with the table's fine zone, then on the
+# table's own mesh (fewer unknowns where the field is smooth), with the
+# figure of where their time goes; about 2 minutes on one core.
+bench-published-mesh:
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --s 1 --growth auto --tip-rings 2 --r-fine 3.5 --out benchmarks/march-published-before-result.json
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --s 1 --growth auto --tip-rings 2 --published-mesh --out benchmarks/march-published-result.json
+	$(PYTHON) benchmarks/plot_march_profile.py "default mesh, fine zone to 3.5 R=benchmarks/march-published-before-result.json" \
+	  "the published table's mesh=benchmarks/march-published-result.json" \
+	  --out docs/figures/march-published-profile.png
 
 bench-sweep:
 	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json

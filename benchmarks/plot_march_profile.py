@@ -46,23 +46,24 @@ def main() -> None:
         labels.append(label)
         splits.append(split(report))
         reports.append(report)
-    fig, ax = plt.subplots(figsize=(8, 0.9 + 0.7 * len(labels)))
+    fig, ax = plt.subplots(figsize=(8, 1.5 + 0.7 * len(labels)))
     left = [0.0] * len(labels)
     for k, name in enumerate([p for p, _ in PARTS] + ["rest"]):
         widths = [s[name] for s in splits]
         ax.barh(range(len(labels)), widths, left=left, color=f"C{k}", label=name)
         left = [a + b for a, b in zip(left, widths)]
     for i, r in enumerate(reports):
-        ax.text(left[i] + 1, i, f"{r['wall_s']:.0f} s, {r['newton_iterations']} Newton its, "
-                f"{r['factorisations']} LU", va="center", fontsize=8)
+        ax.text(left[i] + 1, i, f"{r['wall_s']:.0f} s, {r['unknowns']:,} unknowns, "
+                f"{r['newton_iterations']} Newton its, {r['factorisations']} LU",
+                va="center", fontsize=8)
     ax.set_yticks(range(len(labels)), labels, fontsize=8)
     ax.invert_yaxis()
-    ax.set_xlim(0, max(left) * 1.8)
+    ax.set_xlim(0, max(left) * 2.4)
     ax.set_xlabel("wall time of one march, s (one core)")
     r0 = reports[0]
-    ax.set_title(f"One march: s = {r0['s']:g}, q = {r0['q']:g}, {r0['unknowns']:,} unknowns, "
+    ax.set_title(f"One march: s = {r0['s']:g}, q = {r0['q']:g}, "
                  f"{r0['contact_sizes']} contact sizes", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=5)
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(f"wrote {args.out}")
