@@ -16,7 +16,9 @@ base's.  What changes is where the field is smooth:
   within 3%;
 - ``far``:    the far field's ring ratio allowed to grow to 1.6 (was 1.3);
 - ``all``:    the three together;
-- ``all7``:   as ``all`` with the angles growing by 1.55 (7 divisions).
+- ``all7``:   as ``all`` with the angles growing by 1.55 (7 divisions);
+- ``all_fine1.6``: as ``all`` with the fine zone ending at 1.6 R (the
+  default's), for the loading marches (``--base all``).
 
 Each march runs with the table's options (growth ``auto``, the contact
 line's cells exempt on the loading marches, fine zone to 3.5 R, phi up to
@@ -51,10 +53,13 @@ VARIANTS = {
 VARIANTS["all"] = {k: v for d in list(VARIANTS.values()) for k, v in d.items()}
 # seven angular divisions instead of eight, the first one finer than the base's
 VARIANTS["all7"] = VARIANTS["all"] | {"angle_growth": 1.55}
+# the published mesh with the default's fine zone (1.6 R), for marches whose
+# contact line stays inside it (growth loading: reference radius <= 1.33 R)
+VARIANTS["all_fine1.6"] = VARIANTS["all"] | {"r_fine": 1.6}
 
 
 def march(variant: str, s: float) -> dict:
-    mesh = MeshOptions(q=Q, r_fine=R_FINE, **VARIANTS[variant])
+    mesh = MeshOptions(**({"q": Q, "r_fine": R_FINE} | VARIANTS[variant]))
     opts = SolverOptions(mesh=mesh, growth="auto", tip_rings=2 if s < 2 else 0)
     t0 = time.perf_counter()
     r = run_march(s, PHI_MAX, opts)
@@ -91,30 +96,32 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--s", type=float, nargs="+", default=[0.0, 1.0, 10.0])
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    ap.add_argument("--base", default="base", choices=list(VARIANTS),
+                    help="the variant the others are compared with")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "unknowns.json"))
     args = ap.parse_args()
-    variants = ["base"] + [v for v in args.variants if v != "base"]
+    variants = [args.base] + [v for v in args.variants if v != args.base]
     runs = Parallel(n_jobs=args.jobs)(delayed(march)(v, s) for s in args.s for v in variants)
     by = {(r["variant"], r["s"]): r for r in runs}
     summary = {}
     for s in args.s:
-        base = by[("base", s)]
+        base = by[(args.base, s)]
         for v in variants:
             r = by[(v, s)]
             row = {k: r[k] for k in ("n_dofs", "wall_s", "factorizations", "newton_iterations",
                                      "sizes", "reach_phi_deg", "failure")}
-            if v != "base":
+            if v != args.base:
                 row["dofs_ratio"] = r["n_dofs"] / base["n_dofs"]
                 row["change"] = compare(base, r)
             summary[f"{v} s={s:g}"] = row
             print(f"{v:7s} s={s:<4g} dofs {r['n_dofs']:6d} wall {r['wall_s']:6.1f} s "
                   f"fact {r['factorizations']:4d} reach {r['reach_phi_deg']:6.1f} deg"
-                  + ("" if v == "base" else
+                  + ("" if v == args.base else
                      "  max|dW| {W_over_muR[max_abs]:.2e} |dd| {d_over_R[max_abs]:.2e} "
                      "|da| {a_over_R[max_abs]:.2e}".format(**row["change"])))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w") as fh:
-        json.dump({"q": Q, "r_fine": R_FINE, "phi_max": PHI_MAX,
+        json.dump({"q": Q, "r_fine": R_FINE, "phi_max": PHI_MAX, "base": args.base,
                    "variants": VARIANTS, "summary": summary,
                    "marches": {f"{r['variant']} s={r['s']:g}": r for r in runs}}, fh, indent=1)
 
