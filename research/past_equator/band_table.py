@@ -1,0 +1,87 @@
+"""The band of finer rings for the published table's rolling marches: how
+far it takes them, and how much its cell size moves W and d there.
+
+    python research/past_equator/band_table.py [--s 5 10 20 50 100] [--jobs 2]
+        [--out research/past_equator/results/band-table.json]
+
+Each s is marched by rolling on the published mesh (sweep/grid.py
+PUBLISHED_MESH) with the band (BAND: ring ratio down to 1.03 from 1.45 R
+out) and, as the check, with a finer band (1.02), both with the contact
+line's cells exempt (BAND_TIP_RINGS), up to phi = 170 deg.  Reported: each
+march's reach and why it stopped, and between the two bands the largest
+relative difference of W/(mu R) and d/R at the contact-line angles both
+reach, up to 130, 140 and 150 deg (monotone interpolation in phi).  The
+table takes the band where that difference stays within 0.5% up to 150 deg
+(PUBLISHED_BAND_FROM_S).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from joblib import Parallel, delayed
+from scipy.interpolate import PchipInterpolator
+
+from contactst._sweep.grid import BAND, BAND_TIP_RINGS, PUBLISHED_MESH
+from contactst.solver import SolverOptions, run_march
+
+CHECK_Q_OUTER = 1.02
+PHI_UP_TO = (130.0, 140.0, 150.0)
+
+
+def march(s: float, q_outer: float) -> dict:
+    mesh = replace(PUBLISHED_MESH, **(BAND | {"q_outer": q_outer}))
+    r = run_march(s, 170.0, SolverOptions(mesh=mesh, growth="rolling", tip_rings=BAND_TIP_RINGS))
+    return {"s": s, "q_outer": q_outer, "n_dofs": int(r.n_dofs),
+            "reach_deg": float(np.degrees(r.phi[-1])), "failure": r.failure,
+            "phi_deg": np.degrees(r.phi).tolist(), "W_over_muR": r.W_over_muR.tolist(),
+            "d_over_R": r.d_over_R.tolist()}
+
+
+def differences(a: dict, b: dict) -> dict:
+    """max |a/b - 1| of W and d at phi = 90, 91, ... up to each of PHI_UP_TO."""
+    top = min(a["phi_deg"][-1], b["phi_deg"][-1])
+    out = {}
+    for up in PHI_UP_TO:
+        if up > top:
+            continue
+        phi = np.arange(90.0, up + 0.5, 1.0)
+        row = {}
+        for key in ("W_over_muR", "d_over_R"):
+            fa = PchipInterpolator(a["phi_deg"], a[key])(phi)
+            fb = PchipInterpolator(b["phi_deg"], b[key])(phi)
+            row[key] = float(np.max(np.abs(fa / fb - 1)))
+        out[f"{up:g}"] = row
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--s", type=float, nargs="+", default=[5.0, 10.0, 20.0, 50.0, 100.0])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "band-table.json"))
+    args = ap.parse_args()
+    runs = Parallel(n_jobs=args.jobs)(delayed(march)(s, q) for s in args.s
+                                      for q in (BAND["q_outer"], CHECK_Q_OUTER))
+    out = {"band": BAND, "check_q_outer": CHECK_Q_OUTER, "tip_rings": BAND_TIP_RINGS, "s": {}}
+    for s in args.s:
+        band, check = (next(r for r in runs if r["s"] == s and r["q_outer"] == q)
+                       for q in (BAND["q_outer"], CHECK_Q_OUTER))
+        diff = differences(band, check)
+        out["s"][f"{s:g}"] = {"reach_deg": band["reach_deg"], "failure": band["failure"],
+                              "check_reach_deg": check["reach_deg"], "n_dofs": band["n_dofs"],
+                              "band_vs_finer_band": diff, "marches": [band, check]}
+        print(f"s = {s:g}: reach {band['reach_deg']:.1f} deg (finer band {check['reach_deg']:.1f}); "
+              + "; ".join(f"to {k} deg W {v['W_over_muR']:.2%} d {v['d_over_R']:.2%}"
+                          for k, v in diff.items()))
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    with open(args.out, "w") as fh:
+        json.dump(out, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
