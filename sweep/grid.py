@@ -296,8 +296,12 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # spline below the seam has rows past the equator between s = 1 and 2, and
 # holds out s = 1.75 across the seam instead, and s = 2.5 just above it,
 # where the rolling marches' spline starts (SweepSpec.seam_points).
-PUBLISHED_S = tuple(sorted(BASE_S + (1.5,)))
-PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5}))
+# Past 128 deg (where the rolling marches on the band, from s = 20 up, go on
+# alone) the curves change faster with s, and the query interpolating from
+# s = 50 and 100 alone was 1.1% off in d at the held-out s = 70: the table
+# also marches s = 70, and holds out s = 35 and 85 instead.
+PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 70.0)))
+PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5, 70.0} | {1.75, 2.5, 35.0, 85.0}))
 # deg, the contact-line polar angle: the ceiling, so that the marches on the
 # band (below) go as far as their states stay admissible
 PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
@@ -307,7 +311,7 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # from 1.45 R out (where the contact line lies past about 100 deg), with the
 # two layers of cells at the contact line exempt from the fold guard.  From
 # s = 20 up this reaches past 150 deg, and a band of 1.02 moves W/(mu R) by
-# at most 0.2% and d/R by 0.26% there; at s = 10 it reaches 150 deg too, but
+# at most 0.21% and d/R by 0.31% there; at s = 10 it reaches 150 deg too, but
 # W moves by 0.7% at 140 deg and 1.2% at 150 deg between the two bands, so
 # s = 10 keeps the mesh without it (research/past_equator/band_table.py).
 BAND = {"q_outer": 1.03, "grade_start": 1.2, "grade_end": 1.45}
@@ -365,7 +369,7 @@ def preset(name: str) -> SweepSpec:
                 a/R = 0.5;
     published:  the grid of the shipped table, at the converged default
                 ring ratio (q = 1.06: about 80 contact sizes per march to
-                the equator), to a contact-line angle of 150 deg with growth
+                the equator), to a contact-line angle of 170 deg with growth
                 'auto' (the paper's loading below s = 2, which stops a size
                 or two past the equator; rolling from s = 2 up, which goes
                 on past it) and the fine zone out to 3.5 R, with fewer
@@ -374,7 +378,9 @@ def preset(name: str) -> SweepSpec:
                 reaches about 2 R),
                 with the contact line's cells of the loading marches
                 exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
-                marches stopped by their global checks instead;
+                marches stopped by their global checks instead, and the
+                rolling marches from s = 20 up on the band (BAND,
+                PUBLISHED_BAND_FROM_S);
     thickness:  the shared s values x h/R = 1, 2, 5, 20, 100 (layers on
                 a rigid base), held out the shared held-out s x h/R =
                 1.5, 10, to the equator on the default mesh: the shipped
