@@ -1,18 +1,18 @@
-"""The band of finer rings for the published table's rolling marches: how
-far it takes them, and how much its cell size moves W and d there.
+"""A band of finer rings for the published table's rolling marches: how far
+it takes them, and how much its cell size moves W and d there.
 
     python research/past_equator/band_table.py [--s 5 10 20 50 100] [--jobs 2]
         [--out research/past_equator/results/band-table.json]
 
 Each s is marched by rolling on the published mesh (sweep/grid.py
 PUBLISHED_MESH) with the band (BAND: ring ratio down to 1.03 from 1.45 R
-out) and, as the check, with a finer band (1.02), both with the contact
-line's cells exempt (BAND_TIP_RINGS), up to phi = 170 deg.  Reported: each
+out, where the contact line lies past about 100 deg) and, as the check,
+with a finer band (1.02), both with the contact line's two cell layers
+exempt from the fold guard, up to phi = 170 deg.  Reported: each
 march's reach and why it stopped, and between the two bands the largest
 relative difference of W/(mu R) and d/R at the contact-line angles both
-reach, up to 130, 140 and 150 deg (monotone interpolation in phi).  The
-table takes the band where that difference stays within 0.5% up to 150 deg
-(PUBLISHED_BAND_FROM_S).
+reach, up to 130, 140 and 150 deg (monotone interpolation in phi).
+research/README.md says what a table on it gave the query.
 """
 
 from __future__ import annotations
@@ -26,9 +26,11 @@ import numpy as np
 from joblib import Parallel, delayed
 from scipy.interpolate import PchipInterpolator
 
-from contactst._sweep.grid import BAND, BAND_TIP_RINGS, PUBLISHED_MESH
+from contactst._sweep.grid import PUBLISHED_MESH
 from contactst.solver import SolverOptions, run_march
 
+BAND = {"q_outer": 1.03, "grade_start": 1.2, "grade_end": 1.45}
+BAND_TIP_RINGS = 2
 CHECK_Q_OUTER = 1.02
 PHI_UP_TO = (130.0, 140.0, 150.0)
 
