@@ -270,8 +270,12 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # spline below the seam has rows past the equator between s = 1 and 2, and
 # holds out s = 1.75 across the seam instead, and s = 2.5 just above it,
 # where the rolling marches' spline starts (SweepSpec.seam_points).
-PUBLISHED_S = tuple(sorted(BASE_S + (1.5,)))
-PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5}))
+# It also marches s = 30, where the rolling marches' s grid had its widest
+# step (20 to 50): a march at s = 35 was answered 1.35% off in d at
+# 105 deg from the table without it, 0.92% with it (held out now, with
+# s = 15 and 70 on the steps either side).
+PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 30.0)))
+PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5, 35.0}))
 PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
 # The published table's mesh: the fine zone out to 3.5 R, and fewer unknowns
 # where the field is smooth (about 30% fewer; the marches' W/(mu R) and d/R
