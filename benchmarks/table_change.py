@@ -5,7 +5,7 @@ march by march, against an earlier version of the table.
                                       [--out benchmarks/table-change-result.json]
 
 The earlier table is read from git (`git show REV:data/contactst-table.h5`).
-For every march in both (table, held out, seam), each earlier row's W/(mu R)
+For every march in both (table, held out, seam; paired by their s), each earlier row's W/(mu R)
 is looked up on the remade march (monotone interpolation in ln W of ln d and
 ln a; rows outside the remade march's range are left out), and the largest
 relative change of d/R and a/R is reported: over all rows, and over the rows
@@ -30,6 +30,10 @@ from contactst._sweep.grid import ROLES
 
 ROOT = Path(__file__).resolve().parents[1]
 BELOW_DEG = 85.0
+
+
+def _point(g: h5py.Group) -> tuple:
+    return tuple((k, float(g.attrs[k])) for k in ("s", "thickness", "poisson") if k in g.attrs)
 
 
 def at_same_W(old: h5py.Group, new: h5py.Group) -> dict:
@@ -64,8 +68,12 @@ def main() -> None:
         marches = {}
         with h5py.File(tmp.name, "r") as old, h5py.File(ROOT / args.table, "r") as new:
             for role in ROLES:
-                for name in sorted(set(old.get(role, {})) & set(new.get(role, {}))):
-                    marches[f"{role}/{name}"] = at_same_W(old[role][name], new[role][name])
+                # paired by their point, not their group's name: a grid with
+                # another s renumbers the groups after it
+                before = {_point(g): g for g in old.get(role, {}).values()}
+                for name, g in new.get(role, {}).items():
+                    if _point(g) in before:
+                        marches[f"{role}/{name}"] = at_same_W(before[_point(g)], g)
     summary = {}
     for key in ("d_over_R", "a_over_R"):
         for part in ("max_abs", "max_abs_below"):
