@@ -60,8 +60,12 @@ def main() -> None:
     ap.add_argument("--table", default="data/contactst-table.h5")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
-    blob = subprocess.run(["git", "-C", str(ROOT), "show", f"{args.before}:{args.table}"],
-                          capture_output=True, check=True).stdout
+    got = subprocess.run(["git", "-C", str(ROOT), "show", f"{args.before}:{args.table}"],
+                         capture_output=True)
+    if got.returncode != 0:
+        raise SystemExit(f"no {args.table} at git revision {args.before!r}: "
+                         f"{got.stderr.decode().strip()}")
+    blob = got.stdout
     with tempfile.NamedTemporaryFile(suffix=".h5") as tmp:
         tmp.write(blob)
         tmp.flush()

@@ -44,9 +44,12 @@ def main() -> None:
     with tempfile.NamedTemporaryFile(suffix=".h5") as tmp:
         table = args.table or shipped_table()
         if args.before:
-            tmp.write(subprocess.run(["git", "-C", str(ROOT), "show",
-                                      f"{args.before}:data/contactst-table.h5"],
-                                     capture_output=True, check=True).stdout)
+            got = subprocess.run(["git", "-C", str(ROOT), "show",
+                                  f"{args.before}:data/contactst-table.h5"], capture_output=True)
+            if got.returncode != 0:
+                raise SystemExit(f"no table at git revision {args.before!r}: "
+                                 f"{got.stderr.decode().strip()}")
+            tmp.write(got.stdout)
             tmp.flush()
             table = Path(tmp.name)
         d, a = Interpolant(build_grid(read_marches(table))).evaluate(r.W_over_muR, args.s)[:2]
