@@ -137,8 +137,7 @@ def validate(s: float, phi_max_deg: float, growth: str = "loading", *,
         raise ValueError(f"s = {s} is beyond the supported range [0, {S_MAX:g}]")
     if not math.isfinite(phi_max_deg) or not 0 < phi_max_deg <= PHI_MAX_CEILING_DEG:
         raise ValueError(f"largest contact angle phi must be in (0, {PHI_MAX_CEILING_DEG:g}] "
-                         "degrees, "
-                         f"got {phi_max_deg}")
+                         f"degrees, got {phi_max_deg}")
 
 
 def check(options: SolverOptions) -> None:

@@ -47,12 +47,20 @@ def private_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("CONTACTST_CACHE_DIR", str(tmp_path / "cache"))
 
 
+# Just below the growth seam's s the query reads the loading side; this close,
+# the reach there (linear in s from the march below) is the seam march's own.
+JUST_BELOW = 1 - 1e-12
+
+
+def query_s(m, interp) -> np.ndarray:
+    """Each table row's s as the query is asked it: the loading march at the
+    growth seam's s just below that s."""
+    return np.where((m.branch == BELOW) & (m.s >= interp.seam_s), m.s * JUST_BELOW, m.s)
+
+
 def test_round_trip_returns_the_table_rows(table, interp):
     m = read_marches(table)
-    # the loading march at the growth seam's s is read just below it (close
-    # enough that the reach, linear in s from the march below, is its own)
-    s = np.where((m.branch == BELOW) & (m.s >= interp.seam_s), m.s * (1 - 1e-12), m.s)
-    d, a, code, _ = interp.evaluate(m.W_over_muR, s)
+    d, a, code, _ = interp.evaluate(m.W_over_muR, query_s(m, interp))
     assert np.all(code == INSIDE)
     assert np.max(np.abs(d / m.d_over_R - 1)) < 1e-3
     assert np.max(np.abs(a / m.a_over_R - 1)) < 1e-3
@@ -91,7 +99,7 @@ def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):
     seam_s = interp.seam_s
     assert seam_s == AUTO_ROLLING_FROM_S
     m = read_marches(table)
-    for branch, s_query in ((BELOW, seam_s * (1 - 1e-12)), (ABOVE, seam_s)):
+    for branch, s_query in ((BELOW, seam_s * JUST_BELOW), (ABOVE, seam_s)):
         rows = (m.s == seam_s) & (m.branch == branch) & (m.a_over_R > 0.02)
         assert rows.sum() >= 60
         d, a, code, _ = interp.evaluate(m.W_over_muR[rows], s_query)
@@ -100,7 +108,7 @@ def test_each_side_of_the_growth_seam_reads_its_own_march(table, interp):
         np.testing.assert_allclose(a, m.a_over_R[rows], rtol=2e-3)
     # (the rolling side reaches the equator and a size past it only)
     near_equator = (m.s == seam_s) & (m.branch == BELOW) & (m.phi_deg > 70) & (m.phi_deg < 95)
-    below = interp.evaluate(m.W_over_muR[near_equator], seam_s * (1 - 1e-12))[0]
+    below = interp.evaluate(m.W_over_muR[near_equator], seam_s * JUST_BELOW)[0]
     above = interp.evaluate(m.W_over_muR[near_equator], seam_s)[0]
     assert np.max(np.abs(above / below - 1)) > 5e-3
 
@@ -114,7 +122,7 @@ def test_the_seam_side_of_a_query_is_its_s(table, interp):
     m = read_marches(table)
     ends = [m.phi_deg[(m.s == seam_s) & (m.branch == b)].max() for b in (BELOW, ABOVE)]
     assert abs(ends[0] - ends[1]) > 1.0
-    below, above = interp.phi_limit(np.array([seam_s * (1 - 1e-12), seam_s]))
+    below, above = interp.phi_limit(np.array([seam_s * JUST_BELOW, seam_s]))
     assert [below, above] == pytest.approx(ends, rel=1e-6)
     assert interp.nearest_march(seam_s * 0.99)["phi_hi"] == pytest.approx(below)
     assert interp.nearest_march(seam_s * 1.01)["phi_hi"] == pytest.approx(above)
@@ -130,8 +138,7 @@ def test_table_rows_past_liquid_engulfment_are_answered(table, interp):
     rows = (m.s > 0) & (m.W_over_muR / np.where(m.s > 0, m.s, 1) >= 2.0)
     assert rows.sum() >= 5
     mu, R = 1e3, 1e-5
-    # the loading march at the growth seam's s is read just below it
-    s = np.where((m.branch == BELOW) & (m.s >= interp.seam_s), m.s * (1 - 1e-12), m.s)
+    s = query_s(m, interp)
     res = answer(m.W_over_muR[rows] * mu * R, s[rows] * mu * R, mu, R, interp)
     assert all(e is None for e in res["error"])
     np.testing.assert_allclose(res["d_over_R"], m.d_over_R[rows], rtol=1e-3)
