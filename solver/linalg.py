@@ -26,6 +26,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import glob
+import importlib.util
 import os
 import sys
 
@@ -119,21 +120,28 @@ _MKL = None  # the pardiso entry point, or False when MKL is not there
 
 
 def _find_mkl_rt():
-    path = os.environ.get("PYPARDISO_MKL_RT") or ctypes.util.find_library("mkl_rt")
-    if path:
-        return [path]
-    hits = glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True)
-    return sorted(hits, key=len)
+    """Candidate paths of MKL's runtime library: the user's choice
+    (PYPARDISO_MKL_RT), the environment's own lib folder (where the mkl
+    wheel puts it), the system's, and last a search below the environment
+    (a recursive listing of site-packages: a tenth of a second or more)."""
+    chosen = os.environ.get("PYPARDISO_MKL_RT")
+    if chosen:
+        return [chosen]
+    own = sorted(glob.glob(f"{sys.prefix}/[Ll]ib/*mkl_rt*"), key=len)
+    system = ctypes.util.find_library("mkl_rt")
+    found = own + ([system] if system else [])
+    return found or sorted(glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True),
+                           key=len)
 
 
 def _pardiso():
-    """MKL's pardiso(), loaded once; None when it is not installed."""
+    """MKL's pardiso(), loaded once; None when it is not installed.  The
+    optional extra ``fast`` installs MKL through the pypardiso wheel, which
+    is looked up but not imported (its import searches for MKL itself)."""
     global _MKL
     if _MKL is None:
         _MKL = False
-        try:
-            import pypardiso  # noqa: F401  (the wheel that brings MKL along)
-        except ImportError:
+        if importlib.util.find_spec("pypardiso") is None:
             return None
         for path in _find_mkl_rt():
             try:
