@@ -8,6 +8,7 @@
 #   make bench     march benchmark       make bench-sweep / bench-query
 #   make bench-profile  the march before/after, with its figure
 #   make bench-published-mesh  a march of the published table on its mesh and on the fuller one
+#   make bench-kernels  one Newton iteration's pieces on the published mesh
 #   make bench-peer  the flat punch against NGSolve (needs the bench extra)
 PYTHON ?= python
 CONTACTST ?= contactst
@@ -27,7 +28,7 @@ THICKNESS_WORK := data/.contactst-thickness-table.work.h5
 POISSON_TABLE := data/contactst-poisson-table.h5
 POISSON_WORK := data/.contactst-poisson-table.work.h5
 
-.PHONY: install test slow bench bench-profile bench-published-mesh bench-sweep bench-query bench-peer table table-check bench-pull-off load-table \
+.PHONY: install test slow bench bench-profile bench-published-mesh bench-kernels bench-sweep bench-query bench-peer table table-check bench-pull-off load-table \
 	bench-load-table bench-fit-curve axis-tables bench-query-axes \
 	query-grid figures docs
 
@@ -69,6 +70,9 @@ bench-published-mesh:
 	$(PYTHON) benchmarks/plot_march_profile.py "default mesh, fine zone to 3.5 R=benchmarks/march-published-before-result.json" \
 	  "the published table's mesh=benchmarks/march-published-result.json" \
 	  --out docs/figures/march-published-profile.png
+
+bench-kernels:
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/kernels.py --out benchmarks/kernels-result.json
 
 bench-sweep:
 	$(PYTHON) benchmarks/sweep.py --preset quick --out benchmarks/sweep-result.json

@@ -9,7 +9,7 @@ nu -> 1/2 without locking.
 Taylor-Hood P2/P1 triangles.  scikit-fem supplies the elements, quadrature
 and the basis functions at the quadrature points; the kernels below contract
 them with the stress and the tangent for all cells and quadrature points at
-once (one batched matrix product per tangent), so a form is not evaluated once
+once (a few batched matrix products per tangent), so a form is not evaluated once
 per pair of basis functions.
 
 Global unknowns: ``u_r`` at the P2 nodes ``[0, N2)``, ``u_z`` at
@@ -58,7 +58,20 @@ class Bulk:
         B[:, :, 4, :6] = (phi / r).transpose(1, 2, 0)
         B[:, :, 2, 6:] = dphi[:, 0].transpose(1, 2, 0)
         B[:, :, 3, 6:] = dphi[:, 1].transpose(1, 2, 0)
-        self.B = B
+        # The tangent's kernels use B's non-zero blocks (local_tangents):
+        # for u_r, the gradient (dN/dr, dN/dz) and the hoop term N/r; for
+        # u_z, the gradient alone.
+        self._Gr = np.ascontiguousarray(B[:, :, 0, :6])              # dN/dr (E, Q, 6)
+        self._Gz = np.ascontiguousarray(B[:, :, 1, :6])              # dN/dz
+        self._Nr = np.ascontiguousarray(B[:, :, 4, :6])              # N/r
+        self._NrT = np.ascontiguousarray(self._Nr.transpose(0, 2, 1))
+        self._grad = np.concatenate([self._Gr, self._Gz], axis=1)    # (E, 2Q, 6)
+        # mu times the integral of B^T B: the part of K_uu that does not
+        # depend on the state
+        K0 = mu * np.einsum("eqia,eqib,eq->eab", B, B, self.dV)
+        self._K0rr = np.ascontiguousarray(K0[:, :6, :6])
+        self._K0zz = np.ascontiguousarray(K0[:, 6:, 6:])
+        self._psi_dV = self.psi * self.dV[:, :, None]                 # (E, Q, 3)
 
         nd = ub.element_dofs  # (6, E)
         self.u_dofs = np.vstack([nd, nd + ub.N])          # (12, E)
@@ -168,16 +181,59 @@ class Bulk:
 
     def local_tangents(self, x: np.ndarray):
         """Element matrices: K_uu (E, 12, 12) and K_up (E, 12, 3) (K_pp, if
-        compressible, does not depend on the state: made in __init__)."""
+        compressible, does not depend on the state: made in __init__).
+
+        K_uu = integral of B^T A B, A = d2psi/dF2 = mu I - p d2J/dF2
+        (neohooke.tangent).  Its mu I part is the constant mu B^T B; of
+        d2J/dF2 only six pairs of components are non-zero, and B's rows
+        touch u_r or u_z only, so the state enters through three products
+        of (6 x Q) blocks per cell instead of the dense 12 x 5Q ones: the
+        u_z-u_z block is the constant one alone."""
+        H, q = self.fields(x)
+        p = (self.mu + q) * self.dV
+        # -p d2J/dF2 dV for the pairs (i, j) of components, as in neohooke.tangent
+        c03, c12 = -p * (1 + H[4]), p * (1 + H[4])
+        c04, c34 = -p * (1 + H[3]), -p * (1 + H[0])
+        c14, c24 = p * H[2], p * H[1]
+        Gr, Gz, Nr = self._Gr, self._Gz, self._Nr
+        # u_r-u_r: the pairs (0, 4) and (1, 4), H_rr and H_rz with the hoop term
+        M = np.matmul(self._NrT, c04[..., None] * Gr + c14[..., None] * Gz)
+        # u_r-u_z: the pairs (1, 2), (4, 2) with dN/dr of u_z; (0, 3), (4, 3) with dN/dz
+        Y = np.concatenate([c12[..., None] * Gz + c24[..., None] * Nr,
+                            c03[..., None] * Gr + c34[..., None] * Nr], axis=1)
+        Krz = np.matmul(Y.transpose(0, 2, 1), self._grad)
+        E = q.shape[0]
+        Kuu = np.empty((E, 12, 12))
+        Kuu[:, :6, :6] = self._K0rr + M + M.transpose(0, 2, 1)
+        Kuu[:, :6, 6:] = Krz
+        Kuu[:, 6:, :6] = Krz.transpose(0, 2, 1)
+        Kuu[:, 6:, 6:] = self._K0zz
+        cof = neohooke.cofactor(H)
+        dJ = np.concatenate([cof[0][..., None] * Gr + cof[1][..., None] * Gz
+                             + cof[4][..., None] * Nr,
+                             cof[2][..., None] * Gr + cof[3][..., None] * Gz], axis=2)
+        Kup = -np.matmul(dJ.transpose(0, 2, 1), self._psi_dV)
+        return Kuu, Kup
+
+    def dense_tangents(self, x: np.ndarray):
+        """K_uu and K_up as local_tangents gives them, by the dense products
+        B^T A B and B^T cof(F) psi with A = neohooke.tangent: the plain form
+        the structured kernel is checked and timed against (about 1.5 times
+        its cost)."""
+        if not hasattr(self, "_B"):
+            E, Q = self.dV.shape
+            B = np.zeros((E, Q, 5, 12))
+            B[:, :, 0, :6], B[:, :, 1, :6], B[:, :, 4, :6] = self._Gr, self._Gz, self._Nr
+            B[:, :, 2, 6:], B[:, :, 3, 6:] = self._Gr, self._Gz
+            self._B = B
         H, q = self.fields(x)
         A = neohooke.tangent(H, q, self.mu).transpose(2, 3, 0, 1)  # (E, Q, 5, 5)
         E, Q = q.shape
-        AB = np.matmul(A * self.dV[:, :, None, None], self.B)      # (E, Q, 5, 12)
-        Bt = self.B.transpose(0, 3, 1, 2).reshape(E, 12, Q * 5)
+        AB = np.matmul(A * self.dV[:, :, None, None], self._B)      # (E, Q, 5, 12)
+        Bt = self._B.transpose(0, 3, 1, 2).reshape(E, 12, Q * 5)
         Kuu = np.matmul(Bt, AB.reshape(E, Q * 5, 12))
-        dJB = np.einsum("ieq,eqia->eqa", neohooke.cofactor(H), self.B)
-        Kup = -np.matmul(dJB.transpose(0, 2, 1), self.psi * self.dV[:, :, None])
-        return Kuu, Kup
+        dJB = np.einsum("ieq,eqia->eqa", neohooke.cofactor(H), self._B)
+        return Kuu, -np.matmul(dJB.transpose(0, 2, 1), self._psi_dV)
 
     def tangent_values(self, x: np.ndarray) -> np.ndarray:
         """Entries of the bulk tangent in the order of pattern()."""

@@ -60,6 +60,15 @@ def test_tangent_is_residual_derivative_and_symmetric(any_gel):
     assert abs(K - K.T).max() < 1e-10 * abs(K).max()
 
 
+def test_structured_tangent_is_the_dense_product(any_gel):
+    """The element kernel that uses the zeros of B and of d2J/dF2 gives the
+    dense B^T A B (and B^T cof psi) to round-off, at a strained state."""
+    bulk = any_gel.bulk
+    x = random_state(any_gel, 5e-2)
+    for fast, dense in zip(bulk.local_tangents(x), bulk.dense_tangents(x)):
+        assert np.abs(fast - dense).max() < 1e-13 * np.abs(dense).max()
+
+
 def test_reference_state_is_equilibrium(small_gel):
     """Flat surface under tension, no deformation: only the fixed far edge
     carries a reaction (the membrane pull 2 pi L s)."""
