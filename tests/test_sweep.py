@@ -36,12 +36,21 @@ def tiny_spec(s_values=TINY_S, holdout_s=HOLDOUT_S) -> SweepSpec:
     return with_overrides(preset("quick"), s_values=s_values, a_max=0.06, holdout_s=holdout_s)
 
 
+# The sweeps these tests compare run with one BLAS/PARDISO thread, as the
+# workers of loky and Dask do: with more, PARDISO's rounding changes from run
+# to run, and with it, now and then, when Newton refreshes a factorisation
+# (the stored counts) and the energy check that depends on it.
+ONE_THREAD = os.environ | {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory) -> Path:
-    """An uninterrupted tiny sweep, computed in this process."""
+    """An uninterrupted tiny sweep, computed in a process of its own."""
     path = tmp_path_factory.mktemp("ref") / "ref.h5"
-    summary = run_sweep(tiny_spec(), path, jobs=1)
-    assert not summary.interrupted and len(summary.finished) == len(TINY_S) + len(HOLDOUT_S)
+    done = subprocess.run(_sweep_cmd(path), capture_output=True, text=True, timeout=300,
+                          env=ONE_THREAD)
+    assert done.returncode == 0, done.stderr
+    assert _n_stored(path) == len(TINY_S) + len(HOLDOUT_S)
     return path
 
 
@@ -56,7 +65,7 @@ def march_content(path: Path) -> dict:
 
 def assert_same_content(a: Path, b: Path) -> None:
     """Equal to solver tolerance.  Not bitwise: PARDISO's rounding depends on
-    the number of threads a worker has, and the fit residuals (G_noise,
+    the number of threads a worker has (ONE_THREAD), and the fit residuals (G_noise,
     d_noise ~ 1e-5 of the values they fit) are differences that magnify it to
     ~1e-8; so 1e-7 relative, or 1e-9 of a dataset's largest entry."""
     ca, cb = march_content(a), march_content(b)
@@ -141,7 +150,7 @@ def _run_until_stored(path: Path, n: int, sig: int) -> int:
     # ignored, and Python then keeps it ignored: give the child the default
     # disposition back, so that it raises KeyboardInterrupt as under Ctrl-C.
     proc = subprocess.Popen(_sweep_cmd(path), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            env=ONE_THREAD, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while _n_stored(path) < n and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -164,7 +173,8 @@ def test_killed_sweep_leaves_valid_file_and_resumes_to_same_content(tmp_path, re
     assert n_after_int < n_after_kill < n_jobs
     with h5py.File(path, "r") as f:  # valid, and its triads match its marches
         assert f["triads/depth"].shape[0] == sum(f["marches"][g]["phi"].shape[0] for g in f["marches"])
-    done = subprocess.run(_sweep_cmd(path), capture_output=True, text=True, timeout=300)
+    done = subprocess.run(_sweep_cmd(path), capture_output=True, text=True, timeout=300,
+                          env=ONE_THREAD)
     assert done.returncode == 0, done.stderr
     assert f"{n_jobs - n_after_kill} computed now" in done.stdout
     assert_same_content(reference, path)
