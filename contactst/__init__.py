@@ -8,7 +8,7 @@ Hui, Soft Matter 10, 4625 (2014)) and a table of its answers.
     >>> import contactst
     >>> r = contactst.query(W=0.05, sigma=0.04, E=85e3, R=10e-6)   # SI units
     >>> print(f"d = {r.d * 1e6:.3f} um, a = {r.a * 1e6:.3f} um, phi = {r.phi:.1f} deg, {r.regime}")
-    d = 2.127 um, a = 7.037 um, phi = 44.7 deg, transition
+    d = 2.127 um, a = 7.036 um, phi = 44.7 deg, transition
 
 The API:
 

@@ -346,7 +346,7 @@ def query(W, sigma, R, *, mu=None, E=None, thickness=None, poisson=None,
     >>> from contactst._query import query
     >>> r = query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
     >>> print(f"d = {r.d:.4g} m, a = {r.a:.4g} m, phi = {r.phi:.4g} deg")
-    d = 2.127e-06 m, a = 7.037e-06 m, phi = 44.72 deg
+    d = 2.127e-06 m, a = 7.036e-06 m, phi = 44.72 deg
     >>> r.regime, r.valid
     ('transition', True)
 

@@ -25,16 +25,28 @@ to the contact size a/R (the elastocapillary length sigma/mu against a), so
 s is resolved relative to a_0: v is finite at sigma = 0 (v = ln(KAPPA a_0)),
 and the step from s = 0 to the table's next s is large in v for small
 contacts, where it changes the answer most.  KAPPA = 0.05 sits in the middle
-of a plateau found with the held-out marches: KAPPA from 0.02 to 0.15 gives
+of a plateau found with the held-out marches (with the spline in (u, v)
+itself, below): KAPPA from 0.02 to 0.15 gives
 max errors 0.54-0.56% in d and 0.56-0.69% in a; a fixed offset, v = ln(s +
 0.01), gave 1.4% and 2.7% (at s = 0.005, the smallest contacts).
 
 Method.  The rows are scattered in (u, v) (each march is a curve of its own
-contact sizes), so the corrections are interpolated with a thin-plate
-spline (scipy's RBFInterpolator): in two dimensions the Green's function of
-the biharmonic operator, i.e. Sandwell's biharmonic spline that the paper
-used.  It is exact at the rows.  For speed the spline is evaluated once on a
-fine regular (u, v) grid, cached on disk, and queries read that grid
+contact sizes), so the corrections are interpolated with a radial basis
+spline (scipy's RBFInterpolator), exact at the rows.  Its coordinates are
+a linear map of (u, v), (u - SHEAR v, V_SCALE v), one per branch of the
+table (the growth seam, below).  In the liquid-like limit the corrections
+are functions of W/sigma and 1/s, so at large s what they do along a march
+(the equator, W/sigma near 1-2) lies along lines u - v = const, across
+which a spline in (u, v) itself interpolates.  On the rolling branch
+(s >= 2) the spline is in (u - v, v/4) with the cubic kernel r^3; on the
+loading branch, where s falls to 0 and that limit is far, in (u - v/2, v)
+with the thin-plate kernel (in two dimensions the Green's function of the
+biharmonic operator: Sandwell's biharmonic spline, which the paper used).
+Against the held-out marches this halves the largest error off the seam,
+0.92% to 0.53% in d, and answers a rolling march left out of the table
+(leave-one-out, s = 3 to 50) within 0.5% in d and 0.3% in a instead of
+1.6% and 2.5% (research/s_interp/).  For speed the spline is evaluated once
+on a fine regular (u, v) grid, cached on disk, and queries read that grid
 bilinearly: 1e5 queries take milliseconds.
 
 A further dimension.  A table over s and a layer's thickness h/R, or over
@@ -56,18 +68,19 @@ s = AUTO_ROLLING_FROM_S (the paper's loading below, rolling at zero load
 from there up), and no-slip contact remembers how it was made: at that s
 the two procedures put W/(mu R) up to 2% apart near the equator (d within
 0.2%; research/seam/).  One spline across that step bends around it, and
-held-out marches across it are read the worse (benchmarks/query_reach.py).  A sweep therefore also runs
-the loading march at the seam's s (its /seam group), and the table is read
-as two branches that meet there: below the seam, the loading marches and
-that one; from it up, the rolling marches.  Each branch is a spline of its
-own (layers of one grid, `Grid.layer_branch`), and a query reads the branch
-of its s, so the table is discontinuous at the seam's s, as the model is.
+held-out marches across it are read the worse (benchmarks/query_reach.py).
+A sweep therefore also runs the loading march at the seam's s (its /seam
+group), and the table is read as two branches that meet there: below the
+seam, the loading marches and that one; from it up, the rolling marches.
+Each branch is a spline of its own (layers of one grid,
+`Grid.layer_branch`), and a query reads the branch of its s, so the table
+is discontinuous at the seam's s, as the model is.
 
 Domain.  Each march covers u from its smallest to its largest contact; a
-query's u limits are interpolated linearly in v between the two marches
-of its side of the seam around its s.  Outside them, or past the largest s, there is no table
-answer; `evaluate` says which limit was crossed and the nearest valid
-W/(mu R) or s.
+query's u limits are interpolated linearly in v between the two marches of
+its side of the seam around its s.  Outside them, or past the largest s,
+there is no table answer; `evaluate` says which limit was crossed and the
+nearest valid W/(mu R) or s.
 """
 
 from __future__ import annotations
@@ -99,6 +112,11 @@ REACH_RULE = "common"
 # a query at s < seam_s reads BELOW, at s >= seam_s ABOVE.  A table without
 # a seam is all BELOW.
 BELOW, ABOVE = 0, 1
+# The spline's coordinates (u - SHEAR v, V_SCALE v) and kernel on each
+# branch (module docstring, Method).
+SHEAR = {BELOW: 0.5, ABOVE: 1.0}
+V_SCALE = {BELOW: 1.0, ABOVE: 0.25}
+KERNEL = {BELOW: "thin_plate_spline", ABOVE: "cubic"}
 
 
 def jkr_radius(W_over_muR):
@@ -108,6 +126,12 @@ def jkr_radius(W_over_muR):
 def v_of(s, W_over_muR):
     """The second coordinate of the interpolation (module docstring)."""
     return np.log(np.asarray(s, float) + KAPPA * jkr_radius(W_over_muR))
+
+
+def spline_coordinates(u, v, branch: int) -> np.ndarray:
+    """The points (u, v) in the coordinates of the branch's spline, (N, 2)."""
+    u, v = np.ravel(u), np.ravel(v)
+    return np.column_stack([u - SHEAR[branch] * v, V_SCALE[branch] * v])
 
 
 def v_limits(s):
@@ -195,8 +219,8 @@ def table_axis(marches) -> str:
 
 
 def build_grid(marches) -> Grid:
-    """Thin-plate spline of the corrections, evaluated on the cache grid:
-    one spline per layer, on one box.  A layer is a value of the table's
+    """The spline of the corrections, evaluated on the cache grid: one
+    spline per layer, on one box.  A layer is a value of the table's
     further parameter on one branch of the growth seam (`marches.branch`)."""
     from scipy.interpolate import RBFInterpolator
 
@@ -234,13 +258,13 @@ def build_grid(marches) -> Grid:
     gv = np.linspace(v.min(), v.max(), GRID_V)
     UU, VV = np.meshgrid(gu, gv, indexing="ij")
     c_d, c_phi, lims = [], [], {k: [] for k in ("lo", "hi", "a_hi", "a_lo", "phi_hi")}
-    for m in layers:
+    for (b, _), m in zip(pairs, layers):
         um, vm = np.log(m.W_over_muR), v_of(m.s, m.W_over_muR)
-        rbf = RBFInterpolator(np.column_stack([um, vm]),
+        rbf = RBFInterpolator(spline_coordinates(um, vm, b),
                               np.column_stack(corrections(m.W_over_muR, m.s, m.d_over_R,
                                                           m.phi_deg)),
-                              kernel="thin_plate_spline", degree=1)
-        vals = rbf(np.column_stack([UU.ravel(), VV.ravel()]))
+                              kernel=KERNEL[b], degree=1)
+        vals = rbf(spline_coordinates(UU, VV, b))
         c_d.append(vals[:, 0].reshape(UU.shape))
         c_phi.append(vals[:, 1].reshape(UU.shape))
         for key, col, f in (("lo", um, np.min), ("hi", um, np.max), ("a_hi", m.a_over_R, np.max),
@@ -409,7 +433,8 @@ class Interpolant:
         t = self._axis_values(t, X.shape)
         u, v = np.log(X), v_of(s, X)
         with np.errstate(invalid="ignore"):
-            return np.degrees(contact_line_angle(d, self._bilinear((self.grid.c_phi,), u, v, t, s)[0]))
+            (c_phi,) = self._bilinear((self.grid.c_phi,), u, v, t, s)
+            return np.degrees(contact_line_angle(d, c_phi))
 
     @property
     def s_max(self) -> float:
@@ -447,7 +472,8 @@ class Interpolant:
         and its largest contact-line angle (deg)."""
         g = self.grid
         idx, ts = self._branches[int(self.branch_of(s))]
-        k = idx[np.argmin(g.axis_values[idx])] if self.axis else idx[0]  # without t: the first value
+        # without t: the first value
+        k = idx[np.argmin(g.axis_values[idx])] if self.axis else idx[0]
         if self.axis and t is not None:
             k = idx[int(np.argmin(np.abs(ts - self._coordinate(t))))]
         own = np.isfinite(g.march_phi_hi[k])  # the marches of s's branch
