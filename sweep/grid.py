@@ -23,7 +23,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from contactst.solver import MeshOptions, SolverOptions
-from contactst.solver.options import AUTO_ROLLING_FROM_S, GROWTH, S_MAX, check, check_gel, validate
+from contactst.solver.options import (AUTO_ROLLING_FROM_S, GROWTH, PHI_MAX_CEILING_DEG, S_MAX,
+                                     check, check_gel, validate)
 
 PARAMETERS = ("s",)  # the dimensions of a sweep over s alone (SweepSpec.parameters)
 # The optional dimensions, in this order after s: the gel layer's thickness
@@ -60,6 +61,10 @@ class SweepSpec:
     holdout_thickness, holdout_poisson: the held-out marches' values of
               those dimensions (empty: the grid's); the held-out points are
               every combination of the held-out values.
+    band_from_s: None, or the s from which the rolling marches run on a
+              band of finer rings where the contact line lies past about
+              100 deg (BAND), with the contact line's cells exempt from the
+              fold guard (BAND_TIP_RINGS): solver_for.
     """
 
     s_values: tuple[float, ...]
@@ -71,6 +76,7 @@ class SweepSpec:
     poisson_values: tuple[float, ...] = ()
     holdout_thickness: tuple[float, ...] = ()
     holdout_poisson: tuple[float, ...] = ()
+    band_from_s: float | None = None
 
     def __post_init__(self):
         vals = tuple(sorted({float(v) for v in self.s_values}))
@@ -105,6 +111,14 @@ class SweepSpec:
         if self.phi_max is not None:
             validate(0.0, self.phi_max, self.solver.growth)
             object.__setattr__(self, "phi_max", float(self.phi_max))
+        if self.band_from_s is not None:
+            if not (math.isfinite(self.band_from_s) and self.band_from_s >= AUTO_ROLLING_FROM_S):
+                raise ValueError(f"band_from_s must be >= {AUTO_ROLLING_FROM_S:g} (the rolling "
+                                 f"marches' s), got {self.band_from_s}")
+            if self.solver.growth == "loading":
+                raise ValueError("band_from_s applies to rolling marches (growth 'rolling' or "
+                                 "'auto')")
+            object.__setattr__(self, "band_from_s", float(self.band_from_s))
         if self.a_max <= self.solver.a_seed:
             raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
                              f"a_seed = {self.solver.a_seed}")
@@ -187,12 +201,17 @@ class SweepSpec:
         """The options of a march: held-out marches on a mesh shifted by
         half a ring, so that their contact sizes fall between the table's;
         the seam's marches grown by loading, as growth 'auto' grows below
-        the seam."""
+        the seam; from band_from_s up, the rolling marches on the band of
+        finer rings past the equator, grown by rolling with the contact
+        line's cells exempt (growth 'auto' keeps the guard there)."""
         m = self.solver.mesh
         if role == "holdout":
             m = replace(m, r_inner=m.r_inner * math.sqrt(m.q))
         if role == "seam":
             return replace(self.solver, mesh=m, growth="loading")
+        if self.band_from_s is not None and s >= self.band_from_s:
+            return replace(self.solver, mesh=replace(m, **BAND), growth="rolling",
+                           tip_rings=BAND_TIP_RINGS)
         return replace(self.solver, mesh=m)
 
     def contact_sizes_estimate(self) -> int:
@@ -217,6 +236,9 @@ class SweepSpec:
             if getattr(self, f"{a}_values"):
                 d[f"{a}_values"] = list(getattr(self, f"{a}_values"))
                 d[f"holdout_{a}"] = list(getattr(self, f"holdout_{a}"))
+        if self.band_from_s is not None:  # absent in files written before it existed
+            d["band_from_s"] = self.band_from_s
+            d["band"] = dict(BAND, tip_rings=BAND_TIP_RINGS)
         return d
 
     def to_json(self) -> str:
@@ -228,9 +250,13 @@ class SweepSpec:
         if d.get("mesh_from_s"):
             raise ValueError("this sweep used a per-s mesh (mesh_from_s), an experiment "
                              "this version does not run (see research/)")
+        if "band" in d and d["band"] != dict(BAND, tip_rings=BAND_TIP_RINGS):
+            raise ValueError(f"this sweep's rolling marches ran on another band ({d['band']}) "
+                             f"than this version's ({dict(BAND, tip_rings=BAND_TIP_RINGS)})")
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
                    solver=SolverOptions.from_dict(d["solver"]),
                    holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"),
+                   band_from_s=d.get("band_from_s"),
                    **{k: tuple(d.get(k, ())) for a in AXES
                       for k in (f"{a}_values", f"holdout_{a}")})
 
@@ -276,7 +302,25 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # s = 15 and 70 on the steps either side).
 PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 30.0)))
 PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5, 35.0}))
-PUBLISHED_PHI_MAX = 150.0  # deg, the contact-line polar angle
+# deg, the contact-line polar angle: the ceiling, so that the marches on the
+# band (below) go as far as their states stay admissible
+PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
+# The band: past the equator the contact line's reference radius grows
+# slowly (about 1.4 R at 90 deg, 1.8 R at 150 deg) while phi grows fast, so
+# the rolling marches from PUBLISHED_BAND_FROM_S up bring the ring ratio
+# down to 1.03 from 1.45 R out (where the contact line lies past about
+# 100 deg), with the two layers of cells at the contact line exempt from
+# the fold guard.  From s = 20 up this reaches past 150 deg, and a band of
+# 1.02 moves W/(mu R) by at most 0.2% and d/R by 0.26% there; at s = 10 it
+# reaches 150 deg too, but W moves by 0.7% at 140 deg and 1.2% at 150 deg
+# between the two bands, so s = 10 keeps the mesh without it
+# (research/past_equator/band_table.py).  The query reads the band's
+# marches across s in the coordinates of query/interpolant.py (in (u, v)
+# itself a march at s = 35 was 2.5% off in d from the others without s = 30;
+# research/s_interp/).
+BAND = {"q_outer": 1.03, "grade_start": 1.2, "grade_end": 1.45}
+BAND_TIP_RINGS = 2
+PUBLISHED_BAND_FROM_S = 20.0
 # The published table's mesh: the fine zone out to 3.5 R, and fewer unknowns
 # where the field is smooth (about 30% fewer; the marches' W/(mu R) and d/R
 # within 0.1% of the fuller mesh's, their reach unchanged:
@@ -352,7 +396,8 @@ def preset(name: str) -> SweepSpec:
         return SweepSpec(s_values=PUBLISHED_S,
                          solver=SolverOptions(mesh=PUBLISHED_MESH, growth="auto",
                                               tip_rings=PUBLISHED_TIP_RINGS),
-                         holdout_s=PUBLISHED_HOLDOUT_S, phi_max=PUBLISHED_PHI_MAX)
+                         holdout_s=PUBLISHED_HOLDOUT_S, phi_max=PUBLISHED_PHI_MAX,
+                         band_from_s=PUBLISHED_BAND_FROM_S)
     if name == "load":
         return SweepSpec(s_values=BASE_S, a_max=LOAD_A_MAX,
                          solver=SolverOptions(growth="loading", tension_samples=LOAD_TENSION,
@@ -404,7 +449,9 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
                    poisson_values=None) -> SweepSpec:
     """The spec with the command line's explicit choices put in (explicit
     thickness or Poisson values are the user's own dimension: the preset's
-    held-out values of it do not carry over)."""
+    held-out values of it do not carry over; an explicit ring ratio or
+    growth is the user's for every march: the preset's band for its rolling
+    marches does not carry over)."""
     if thickness_values is not None:
         spec = replace(spec, thickness_values=tuple(thickness_values), holdout_thickness=())
     if poisson_values is not None:
@@ -423,6 +470,8 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
     # An explicit s grid is the user's own sweep: the preset's held-out
     # marches (chosen between the preset's s values) do not carry over.
     keep_held = holdout_s is not None or s_values is None
+    if q is not None or growth is not None:
+        spec = replace(spec, band_from_s=None)
     return replace(spec, s_values=spec.s_values if s_values is None else s_values,
                    a_max=spec.a_max if a_max is None else a_max, solver=solver,
                    holdout_s=holdout_s if holdout_s is not None else

@@ -491,3 +491,42 @@ def test_peak_memory_sees_an_allocation_after_a_reset():
     block.close()
     assert memory.reset_peak()
     assert memory.peak_bytes() < high - 150 * 2**20
+
+
+def test_the_band_is_for_the_rolling_marches_from_its_s_up():
+    """From band_from_s up a march rolls on the band of finer rings past the
+    equator with the contact line's cells exempt (held out: on the shifted
+    mesh too); below it, and at the seam, the sweep's own options.  The key
+    carries it (files without it read as before), and an explicit ring
+    ratio or growth drops it."""
+    from contactst._sweep.grid import BAND, BAND_TIP_RINGS, PUBLISHED_BAND_FROM_S
+    from contactst.solver import SolverOptions
+
+    spec = preset("published")
+    assert spec.band_from_s == PUBLISHED_BAND_FROM_S
+    on = spec.solver_for("marches", PUBLISHED_BAND_FROM_S)
+    assert (on.mesh.q_outer, on.mesh.grade_start, on.mesh.grade_end) == \
+        (BAND["q_outer"], BAND["grade_start"], BAND["grade_end"])
+    assert on.growth == "rolling" and on.tip_rings == BAND_TIP_RINGS
+    held = spec.solver_for("holdout", 70.0)
+    assert held.mesh.q_outer == BAND["q_outer"]
+    assert held.mesh.r_inner == pytest.approx(spec.solver.mesh.r_inner * spec.solver.mesh.q ** 0.5)
+    for role, s in (("marches", 10.0), ("holdout", 15.0), ("marches", 1.0), ("seam", 2.0)):
+        off = spec.solver_for(role, s)
+        assert off.mesh.q_outer is None and off.growth in ("auto", "loading")
+    assert SweepSpec.from_json(spec.to_json()) == spec
+    old = json.loads(spec.to_json())
+    del old["band_from_s"], old["band"]
+    assert SweepSpec.from_json(json.dumps(old)).band_from_s is None
+    other = json.loads(spec.to_json())
+    other["band"]["q_outer"] = 1.02
+    with pytest.raises(ValueError, match="another band"):
+        SweepSpec.from_json(json.dumps(other))
+    assert with_overrides(spec, q=1.15).band_from_s is None
+    assert with_overrides(spec, growth="loading").band_from_s is None
+    assert with_overrides(spec, s_values=(20.0, 50.0)).band_from_s == PUBLISHED_BAND_FROM_S
+    with pytest.raises(ValueError, match="band_from_s"):
+        SweepSpec(s_values=(1.0,), band_from_s=1.0, solver=spec.solver)
+    with pytest.raises(ValueError, match="rolling marches"):
+        SweepSpec(s_values=(1.0,), band_from_s=20.0,
+                  solver=SolverOptions(growth="loading"))
