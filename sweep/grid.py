@@ -308,19 +308,20 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # The band: past the equator the contact line's reference radius grows
 # slowly (about 1.4 R at 90 deg, 1.8 R at 150 deg) while phi grows fast, so
 # the rolling marches from PUBLISHED_BAND_FROM_S up bring the ring ratio
-# down to 1.03 from 1.45 R out (where the contact line lies past about
-# 100 deg), with the two layers of cells at the contact line exempt from
-# the fold guard.  From s = 20 up this reaches past 150 deg, and a band of
-# 1.02 moves W/(mu R) by at most 0.2% and d/R by 0.26% there; at s = 10 it
-# reaches 150 deg too, but W moves by 0.7% at 140 deg and 1.2% at 150 deg
-# between the two bands, so s = 10 keeps the mesh without it
-# (research/past_equator/band_table.py).  The query reads the band's
-# marches across s in the coordinates of query/interpolant.py (in (u, v)
-# itself a march at s = 35 was 2.5% off in d from the others without s = 30;
+# down to 1.01 between 1.3 and 1.7 R (where the contact line lies past
+# about 100 deg), with the two layers of cells at the contact line exempt
+# from the fold guard.  Even so a recorded contact size moves the contact
+# line by about 5 deg there (on rings of 1.03, 11-16 deg, and the query
+# between such rows was 1.5% off in a at 149 deg).  From s = 10 up, where
+# a finer band (1.0075) moves W/(mu R) and d/R by less than 0.3% as far as
+# both reach (research/past_equator/band_table.py); s = 5 would gain too,
+# but then the held-out s = 4 would lie between marches on two meshes.  The query reads the band's marches
+# across s in the coordinates of query/interpolant.py (in (u, v) itself a
+# march at s = 35 was 2.5% off in d from the others without s = 30;
 # research/s_interp/).
-BAND = {"q_outer": 1.03, "grade_start": 1.2, "grade_end": 1.45}
+BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7}
 BAND_TIP_RINGS = 2
-PUBLISHED_BAND_FROM_S = 20.0
+PUBLISHED_BAND_FROM_S = 10.0
 # The published table's mesh: the fine zone out to 3.5 R, and fewer unknowns
 # where the field is smooth (about 30% fewer; the marches' W/(mu R) and d/R
 # within 0.1% of the fuller mesh's, their reach unchanged:

@@ -5,10 +5,11 @@ it takes them, and how much its cell size moves W and d there.
         [--out research/past_equator/results/band-table.json]
 
 Each s is marched by rolling on the published mesh (sweep/grid.py
-PUBLISHED_MESH) with the band (BAND: ring ratio down to 1.03 from 1.45 R
-out, where the contact line lies past about 100 deg) and, as the check,
-with a finer band (1.02), both with the contact line's two cell layers
-exempt from the fold guard, up to phi = 170 deg.  Reported: each
+PUBLISHED_MESH) with the published table's band (sweep/grid.py BAND: the
+ring ratio brought down to 1.01 between 1.3 and 1.7 R, where the contact
+line lies past about 100 deg) and, as the check, with a finer band
+(CHECK_Q_OUTER, the same grading), both with the contact line's two cell
+layers exempt from the fold guard, up to phi = 170 deg.  Reported: each
 march's reach and why it stopped, and between the two bands the largest
 relative difference of W/(mu R) and d/R at the contact-line angles both
 reach, up to 130, 140 and 150 deg (monotone interpolation in phi).
@@ -26,12 +27,10 @@ import numpy as np
 from joblib import Parallel, delayed
 from scipy.interpolate import PchipInterpolator
 
-from contactst._sweep.grid import PUBLISHED_MESH
+from contactst._sweep.grid import BAND, BAND_TIP_RINGS, PUBLISHED_MESH
 from contactst.solver import SolverOptions, run_march
 
-BAND = {"q_outer": 1.03, "grade_start": 1.2, "grade_end": 1.45}
-BAND_TIP_RINGS = 2
-CHECK_Q_OUTER = 1.02
+CHECK_Q_OUTER = 1.0075
 PHI_UP_TO = (130.0, 140.0, 150.0)
 
 
