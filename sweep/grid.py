@@ -299,9 +299,13 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # It also marches s = 30, where the rolling marches' s grid had its widest
 # step (20 to 50): a march at s = 35 was answered 1.35% off in d at
 # 105 deg from the table without it, 0.92% with it (held out now, with
-# s = 15 and 70 on the steps either side).
-PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 30.0)))
-PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5} | {1.75, 2.5, 35.0}))
+# s = 70 on the step above).
+# And s = 15, where the band's marches' reach rises fastest with s (140 deg
+# at s = 10, 153 deg at s = 20): a held-out march at s = 15 past the s = 10
+# march's reach was answered 1.3% off in a (at 145 deg); with s = 15
+# marched, one at s = 12.5 within 0.6% (held out instead).
+PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 15.0, 30.0)))
+PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5, 15.0} | {1.75, 2.5, 12.5, 35.0}))
 # deg, the contact-line polar angle: the ceiling, so that the marches on the
 # band (below) go as far as their states stay admissible
 PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
@@ -366,7 +370,7 @@ def preset(name: str) -> SweepSpec:
                 JKR at a/R = 0.05 and 7.0% at 0.4, against 0.2% and 4.5% on
                 the converged mesh), to try the tool and for CI;
     load:       the shipped table under load: the shared s values
-                (BASE_S: the published ones but 1.5) and held-out marches,
+                (BASE_S: the published ones but 1.5, 15 and 30) and held-out marches,
                 grown under load at every s with 8 tension samples per
                 contact size (the force curves of any
                 W/(mu R): query/under_load.py), on the converged mesh with
@@ -374,10 +378,11 @@ def preset(name: str) -> SweepSpec:
                 a/R = 0.5;
     published:  the grid of the shipped table, at the converged default
                 ring ratio (q = 1.06: about 80 contact sizes per march to
-                the equator), to a contact-line angle of 150 deg with growth
-                'auto' (the paper's loading below s = 2, which stops a size
-                or two past the equator; rolling from s = 2 up, which goes
-                on past it) and the fine zone out to 3.5 R, with fewer
+                the equator), to a contact-line angle of up to 170 deg
+                with growth 'auto' (the paper's loading below s = 2, which
+                stops a size or two past the equator; rolling from s = 2
+                up, which goes on past it, from s = 10 up on the band of
+                finer rings, BAND) and the fine zone out to 3.5 R, with fewer
                 unknowns where the field is smooth (PUBLISHED_MESH:
                 past the equator the contact line's reference radius
                 reaches about 2 R),
