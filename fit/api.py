@@ -105,15 +105,15 @@ def fit(beads, *, E=None, mu=None, units: str = "m", thickness=None, poisson=Non
     >>> csv = resources.files("contactst.data") / "examples" / "style-like-beads.csv"
     >>> r = fit(csv, units="um", gel="A")
     >>> print(f"W = {r.W * 1e3:.3g} mN/m ({r.W_ci[0] * 1e3:.3g} to {r.W_ci[1] * 1e3:.3g})")
-    W = 59.7 mN/m (54.7 to 65.2)
+    W = 59.6 mN/m (54.6 to 65)
     >>> print(r.identifiability)
-    W = 59.7 mN/m; sigma = 37.1 mN/m, poorly constrained: its 95% interval spans a factor 2.28 (more than 2)
+    W = 59.6 mN/m; sigma = 36.3 mN/m, poorly constrained: its 95% interval spans a factor 2.29 (more than 2)
 
     The three gels with one W and sigma pin both down:
 
     >>> r = fit(csv, units="um", shared=True)
     >>> print(r.identifiability, f"({r.n_used} beads)")
-    W = 60.3 mN/m; sigma = 38.5 mN/m (30 beads)
+    W = 60.3 mN/m; sigma = 38.1 mN/m (30 beads)
     """
     if bootstrap < 0:
         raise ValueError(f"bootstrap must be >= 0, got {bootstrap}")

@@ -176,7 +176,7 @@ class Table:
     >>> from contactst._query import Table
     >>> t = Table()
     >>> print(t.s[0], t.s[-1], len(t.marches))
-    0.0 100.0 15
+    0.0 100.0 16
     >>> r = t.query(W=0.05, sigma=0.04, E=85e3, R=10e-6)
     >>> print(f"{r.d:.4g} m, {r.regime}")
     2.127e-06 m, transition

@@ -94,7 +94,11 @@ from contactst.theory import style_contact_radius, style_depth
 
 KAPPA = 0.05
 S_LIMITS = 0.01  # v of the per-march limits: ln(s + S_LIMITS), one value per march
-GRID_U, GRID_V = 480, 480  # the cached evaluation grid
+# The cached evaluation grid (Interpolant: its spacing), its corrections
+# stored in single precision (7 significant digits, the grid's reading
+# error is 1e-4): half the bytes.
+GRID_U, GRID_V = 960, 480
+GRID_DTYPE = np.float32
 
 # Limit codes of evaluate(): where a query left the table.
 INSIDE, BELOW_SMALLEST, BEYOND_LARGEST, S_TOO_LARGE, S_TOO_SMALL, AXIS_OUTSIDE = 0, 1, 2, 3, 4, 5
@@ -270,7 +274,8 @@ def build_grid(marches) -> Grid:
         for key, col, f in (("lo", um, np.min), ("hi", um, np.max), ("a_hi", m.a_over_R, np.max),
                             ("a_lo", m.a_over_R, np.min), ("phi_hi", m.phi_deg, np.max)):
             lims[key].append([f(col[m.s == s]) if np.any(m.s == s) else np.nan for s in s_list])
-    return Grid(u=gu, v=gv, c_d=np.stack(c_d, axis=-1), c_phi=np.stack(c_phi, axis=-1),
+    return Grid(u=gu, v=gv, c_d=np.stack(c_d, axis=-1).astype(GRID_DTYPE),
+                c_phi=np.stack(c_phi, axis=-1).astype(GRID_DTYPE),
                 march_s=s_list, march_u_lo=np.array(lims["lo"]), march_u_hi=np.array(lims["hi"]),
                 march_a_hi=np.array(lims["a_hi"]), march_a_lo=np.array(lims["a_lo"]),
                 march_phi_hi=np.array(lims["phi_hi"]), axis=np.array(axis),
@@ -284,10 +289,12 @@ class Interpolant:
     that spans one.
 
     The grid is read bilinearly (it keeps scipy out of a query's import
-    time: 0.35 s of a 0.8 s shell call).  Its spacing, 0.042 in u and 0.025
-    in v, returns the table's own rows to 1.4e-4 in d and 6.6e-4 in a (at
-    s = 20, phi = 129 deg, where the corrections bend fastest); half the
-    points in v gave 2.8e-4 and 1.2e-3."""
+    time: 0.35 s of a 0.8 s shell call).  Its spacing, 0.021 in u and 0.025
+    in v, returns the table's own rows to 2.2e-4 in d and 3.7e-3 in a (at
+    s = 50, phi = 152 deg: past 140 deg a band march's rows lie about 0.06
+    apart in u, and a = R sin phi falls steeply); twice the spacing in u
+    gave 1.1e-3 and 1.4e-2, twice the points in v as well 2.1e-4 and 3.1e-3,
+    and reading the coarser grid bicubically 7.4e-4 and 1.3e-2."""
 
     def __init__(self, grid: Grid, coordinate=None, rule: str = LAYER_RULE,
                  reach_rule: str = REACH_RULE):

@@ -415,6 +415,28 @@ def test_the_example_data_set(tmp_path):
             assert inside(f["W"]["ci"], W_TRUE) and inside(f["sigma"]["ci"], SIGMA_TRUE)
 
 
+def test_the_example_data_set_is_what_its_script_makes(tmp_path):
+    """data/examples/make_example.py makes the shipped example file again
+    from the shipped table (its README says so): each value to the last
+    printed digit (1e-4 um)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    out = tmp_path / "beads.csv"
+    done = subprocess.run([sys.executable, str(root / "data" / "examples" / "make_example.py"),
+                           "-o", str(out)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    shipped = (root / "data" / "examples" / "style-like-beads.csv").read_text().splitlines()
+    made = out.read_text().splitlines()
+    assert [x for x in made if x.startswith("#")] == [x for x in shipped if x.startswith("#")]
+    rows = [[r.split(",") for r in f if not r.startswith("#")][1:] for f in (shipped, made)]
+    assert [r[:2] for r in rows[0]] == [r[:2] for r in rows[1]]
+    np.testing.assert_allclose(np.array([r[2:] for r in rows[1]], float),
+                               np.array([r[2:] for r in rows[0]], float), rtol=0, atol=1.5e-4)
+
+
 def test_a_gel_the_table_cannot_fit_does_not_stop_the_others(interp, short_table, tmp_path):
     """Gel X's beads sink past the equator (d = 1.2 R, a = 0.95 R): outside a
     table cut at a/R = 0.8 whatever W and sigma; gel A is fitted anyway."""

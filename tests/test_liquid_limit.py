@@ -22,15 +22,18 @@ from contactst.theory import liquid_contact_radius, liquid_depth
 REACH_MESH = MeshOptions(q=1.12, r_fine=3.5)
 
 
-@pytest.mark.parametrize("s_min", [10.0, 15.0, 20.0])
-def test_large_s_marches_extrapolate_onto_the_liquid_limit_past_the_equator(s_min):
-    """The extrapolation must not hang on which marches go in: 6, 5 or 4 of
-    them (s = 10-100, 15-100, 20-100).  Tolerances: 0.5% in d and 0.3 deg in
-    phi, a tenth of the s = 100 march's own departure at W/sigma = 1.65
-    (2.9% and 2.3 deg); measured 0.36% / 0.12 deg at most."""
-    w = np.linspace(0.2, 1.65, 30)  # 1.65: where s = 50 and 100 stop (phi_liquid 130.5 deg)
-    ex = liquid_extrapolation(shipped_table(), w, s_min=s_min)
-    assert np.all(ex["n_marches"] >= 4)
+@pytest.mark.parametrize("s_min, degree", [(10.0, 3), (15.0, 3), (20.0, 3), (20.0, 2)])
+def test_large_s_marches_extrapolate_onto_the_liquid_limit_past_the_equator(s_min, degree):
+    """The extrapolation must not hang on which marches go in: 9, 7 or 6 of
+    them (table and held-out marches, s = 10-100, 15-100, 20-100), cubic in
+    1/s, and quadratic from s = 20 as the docs' figure draws it.  From
+    s = 10 a quadratic is 0.6% off at W/sigma = 1.65 (the 1/s^3 term of the
+    s = 10 march, 15% off the limit there).  Tolerances: 0.5% in d and
+    0.3 deg in phi, a tenth of the s = 100 march's own departure at
+    W/sigma = 1.65 (2.9% and 2.3 deg); measured 0.24% / 0.22 deg at most."""
+    w = np.linspace(0.2, 1.65, 30)  # 1.65: phi_liquid 130.5 deg
+    ex = liquid_extrapolation(shipped_table(), w, s_min=s_min, degree=degree)
+    assert np.all(ex["n_marches"] >= 6)
     assert np.max(np.abs(ex["d_inf"] / ex["d_liquid"] - 1)) < 5e-3
     assert np.max(np.abs(ex["phi_inf_deg"] - ex["phi_liquid_deg"])) < 0.3
 

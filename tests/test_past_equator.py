@@ -14,6 +14,7 @@ from contactst.cli.main import app
 from contactst._query.answer import answer
 from contactst._query.cache import load_interpolant
 from contactst._sweep import grid as sweep_grid
+from contactst.solver.options import PHI_MAX_CEILING_DEG
 from contactst.theory import liquid_contact_radius
 
 
@@ -76,4 +77,5 @@ def test_a_sweep_takes_contact_angles_past_the_equator():
     assert sweep_grid.SweepSpec.from_json(ok.to_json()) == ok
     # specs without phi_max keep their old JSON (files written before it resume)
     assert "phi_max" not in spec.as_dict()
-    assert sweep_grid.preset("published").phi_max == 150.0
+    # the published marches go on as far as their states stay admissible
+    assert sweep_grid.preset("published").phi_max == PHI_MAX_CEILING_DEG

@@ -59,11 +59,17 @@ def query_s(m, interp) -> np.ndarray:
 
 
 def test_round_trip_returns_the_table_rows(table, interp):
+    """The spline is exact at the rows; what is left is the grid's reading.
+    Past 145 deg a = R sin phi falls steeply (its relative error is cot phi
+    times the angle's) and a band march's rows lie 0.06 apart in ln W: there
+    a within 0.5%, elsewhere 0.1%."""
     m = read_marches(table)
     d, a, code, _ = interp.evaluate(m.W_over_muR, query_s(m, interp))
     assert np.all(code == INSIDE)
     assert np.max(np.abs(d / m.d_over_R - 1)) < 1e-3
-    assert np.max(np.abs(a / m.a_over_R - 1)) < 1e-3
+    steep = m.phi_deg > 145.0
+    assert np.max(np.abs(a / m.a_over_R - 1)[~steep]) < 1e-3
+    assert np.max(np.abs(a / m.a_over_R - 1)[steep]) < 5e-3
 
 
 def test_held_out_fe_solves_within_one_percent(table, interp):
