@@ -313,14 +313,37 @@ def json_marches(path, keys=None, group=None):
 
 def bandset(results_dir):
     """The band-mesh rolling marches: s = 5, 10, 20, 50, 100 from
-    research/past_equator/results/band-table.json (q_outer 1.03) and those of
+    results/first-band-table.json (q_outer 1.03: research/past_equator/band_table.py
+    on the first band, before the table's band) and those of
     band_marches.py (30, 35, 70)."""
     from pathlib import Path
 
     from contactst._query.table import Marches
 
     root = Path(results_dir).resolve().parents[2]
-    a = json_marches(root / "research/past_equator/results/band-table.json", group="s")
+    a = json_marches(root / "research/s_interp/results/first-band-table.json", group="s")
     b = json_marches(Path(results_dir) / "band-marches.json")
     return Marches(**{k: np.concatenate([getattr(a, k), getattr(b, k)])
                       for k in ("s", "W_over_muR", "d_over_R", "a_over_R", "phi_deg", "branch")})
+
+
+def march_record(s, r) -> dict:
+    """One march's rows (W/(mu R), d/R, a/R, phi in deg), its reach and why
+    it stopped, as the march scripts write them."""
+    return {"s": s, "reach_deg": float(np.degrees(r.phi[-1])), "failure": r.failure,
+            "W_over_muR": r.W_over_muR.tolist(), "d_over_R": r.d_over_R.tolist(),
+            "a_over_R": r.a_over_R.tolist(), "phi_deg": np.degrees(r.phi).tolist()}
+
+
+def add_march(path, s, r) -> None:
+    """Add a march's record under its s to the JSON file at `path` (the
+    others there are kept), and say so."""
+    import json
+    from pathlib import Path
+
+    path = Path(path)
+    out = json.loads(path.read_text()) if path.exists() else {}
+    out[f"{s:g}"] = march_record(s, r)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"s = {s:g}: {len(r.phi)} rows, reach {np.degrees(r.phi[-1]):.1f} deg", flush=True)

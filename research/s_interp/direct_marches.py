@@ -15,13 +15,14 @@ another on one core.
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 from pathlib import Path
-
-import numpy as np
 
 from contactst._sweep.grid import preset
 from contactst.solver import run_march
+
+sys.path.insert(0, str(Path(__file__).parent))
+from common import add_march  # noqa: E402
 
 
 def main() -> None:
@@ -31,15 +32,8 @@ def main() -> None:
                     default=Path(__file__).parent / "results" / "direct-marches.json")
     args = ap.parse_args()
     spec = preset("published")
-    out = json.loads(args.out.read_text()) if args.out.exists() else {}
     for s in args.s:
-        r = run_march(s, spec.phi_max_deg, spec.solver_for("marches", s))
-        out[f"{s:g}"] = {"s": s, "reach_deg": float(np.degrees(r.phi[-1])), "failure": r.failure,
-                         "W_over_muR": r.W_over_muR.tolist(), "d_over_R": r.d_over_R.tolist(),
-                         "a_over_R": r.a_over_R.tolist(), "phi_deg": np.degrees(r.phi).tolist()}
-        print(f"s = {s:g}: {len(r.phi)} rows, reach {np.degrees(r.phi[-1]):.1f} deg", flush=True)
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(json.dumps(out, indent=1) + "\n")
+        add_march(args.out, s, run_march(s, spec.phi_max_deg, spec.solver_for("marches", s)))
 
 
 if __name__ == "__main__":
