@@ -50,9 +50,10 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
            + ("" if spec.seam_s is None else
               f"; at s = {spec.seam_s:g} also by loading, the seam's other side "
               f"({len(spec.seam_points())} march(es))")),
-        *([f"  band: from s = {spec.band_from_s:g} up the rolling marches on rings of ratio "
-           f"{BAND['q_outer']:g} from {BAND['grade_end']:g} R out, the contact line's "
-           f"{BAND_TIP_RINGS} cell layers exempt from the fold guard"]
+        *([f"  band: from s = {spec.band_from_s:g} up the rolling marches on rings graded to "
+           f"ratio {BAND['q_outer']:g} between {BAND['grade_start']:g} and "
+           f"{BAND['grade_end']:g} R, the contact line's {BAND_TIP_RINGS} cell layers exempt "
+           "from the fold guard"]
           if spec.band_from_s is not None else []),
         *([f"  under load: every contact size's fixed-contact curve pulled into tension at up to "
            f"{spec.solver.tension_samples} states (growth loading)"]
