@@ -20,8 +20,9 @@ def sweep(
         "--preset", help="Grid and mesh: 'quick' (5 s values, coarse mesh, a/R <= 0.5, "
                          "~10 s on 2 cores), 'published' (the shipped table's grid, "
                          "converged mesh), 'load' (the shipped table under load: the "
-                         "shared s grid (published's but 1.5) grown under load with tension "
-                         "samples, to a/R = 0.5), 'thickness' (that s grid x 5 h/R from 1 to 100, "
+                         "shared s grid (published's but 1.5, 15 and 30) grown under load "
+                         "with tension samples, to a/R = 0.5), 'thickness' (that s grid x "
+                         "5 h/R from 1 to 100, "
                          "layers on a rigid base) or 'poisson' (that s grid x nu = 0.3, "
                          "0.4, 0.45, 0.5).")
     ] = Preset.published,
@@ -48,10 +49,12 @@ def sweep(
     growth: Annotated[Optional[Growth], typer.Option(
         "--growth", help="'loading' (the paper's procedure), 'rolling' (contact grown at "
                          "zero load) or 'auto' (rolling from s = 2 up); default: the "
-                         "preset's.")] = None,
+                         "preset's (another drops the published preset's band of finer "
+                         "rings past the equator).")] = None,
     q: Annotated[Optional[float], typer.Option(
         "--mesh-ratio", help="Ring ratio q of the graded mesh (about ln(a_max/a_seed)/ln q "
-                             "contact sizes).")] = None,
+                             "contact sizes); drops the published preset's band past the "
+                             "equator.")] = None,
     tension_samples: Annotated[Optional[int], typer.Option(
         "--tension-samples", min=0,
         help="Also pull each contact size's fixed-contact curve into tension at this many "

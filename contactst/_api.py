@@ -117,7 +117,9 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
                tip_rings: int | None = None) -> SweepSpec:
     """The grid and settings of a sweep: a preset with the given choices put in
     (the arguments of `sweep`).  An explicit `s` is the caller's own grid:
-    the preset's held-out marches do not carry over.  `thickness` (h/R of
+    the preset's held-out marches do not carry over; an explicit ring
+    ratio, growth other than the preset's, tension samples or tip rings
+    drop the published preset's band past the equator.  `thickness` (h/R of
     a layer on a rigid base, inf: the half-space) and `poisson` add a
     dimension to the grid (every combination with s).
 
@@ -135,6 +137,10 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
         phi_max=phi_max_deg, growth=growth,
         thickness_values=None if thickness is None else tuple(float(v) for v in thickness),
         poisson_values=None if poisson is None else tuple(float(v) for v in poisson))
+    if tension_samples is not None or tip_rings is not None:
+        # the user's own for every march: the preset's band (rolling, its
+        # own exempt layers) does not carry over
+        spec = replace(spec, band_from_s=None)
     if tension_samples is not None:
         # the fixed-contact curves for equilibria under load (solver/under_load.py)
         spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))

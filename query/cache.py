@@ -1,7 +1,7 @@
 """The query's interpolation grid: shipped beside the table, or built once
 per table and kept on disk.
 
-Building the grid (the thin-plate spline evaluated on GRID_U x GRID_V
+Building the grid (the spline evaluated on GRID_U x GRID_V
 points, query/interpolant.py) takes seconds, so it is looked for first in a
 grid file beside the table (`<table>.grid.npz`: `make table` and `make
 query-grid` write data/contactst-table.grid.npz for the shipped table), then

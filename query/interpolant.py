@@ -33,17 +33,20 @@ max errors 0.54-0.56% in d and 0.56-0.69% in a; a fixed offset, v = ln(s +
 Method.  The rows are scattered in (u, v) (each march is a curve of its own
 contact sizes), so the corrections are interpolated with a radial basis
 spline (scipy's RBFInterpolator), exact at the rows.  Its coordinates are
-a linear map of (u, v), (u - SHEAR v, V_SCALE v), one per branch of the
-table (the growth seam, below).  In the liquid-like limit the corrections
-are functions of W/sigma and 1/s, so at large s what they do along a march
-(the equator, W/sigma near 1-2) lies along lines u - v = const, across
-which a spline in (u, v) itself interpolates.  On the rolling branch
-(s >= 2) the spline is in (u - v, v/4) with the cubic kernel r^3; on the
-loading branch, where s falls to 0 and that limit is far, in (u - v/2, v)
-with the thin-plate kernel (in two dimensions the Green's function of the
-biharmonic operator: Sandwell's biharmonic spline, which the paper used).
-Against the held-out marches this halves the largest error off the seam,
-0.92% to 0.53% in d, and answers a rolling march left out of the table
+a linear map of (u, v), (u - SHEAR v, V_SCALE v), one per layer of the
+table (a branch of the growth seam, below, or a value of a further
+parameter).  In the liquid-like limit the corrections are functions of
+W/sigma and 1/s, so at large s what they do along a march (the equator,
+W/sigma near 1-2) lies along lines u - v = const, across which a spline in
+(u, v) itself interpolates.  A layer whose marches all lie at s >= LARGE_S
+(the shipped table's rolling branch, s >= 2) is splined in (u - v, v/4)
+with the cubic kernel r^3; one that reaches down to smaller s, where s
+falls to 0 and that limit is far, in (u - v/2, v) with the thin-plate
+kernel (in two dimensions the Green's function of the biharmonic operator:
+Sandwell's biharmonic spline, which the paper used).
+Against the held-out marches of the shipped table as it was before its
+band past the equator this gave 0.54% in d off the seam instead of 0.92%,
+and it answers a rolling march left out of the table
 (leave-one-out, s = 3 to 50) within 0.5% in d and 0.3% in a instead of
 1.6% and 2.5% (research/s_interp/).  For speed the spline is evaluated once
 on a fine regular (u, v) grid, cached on disk, and queries read that grid
@@ -116,11 +119,15 @@ REACH_RULE = "common"
 # a query at s < seam_s reads BELOW, at s >= seam_s ABOVE.  A table without
 # a seam is all BELOW.
 BELOW, ABOVE = 0, 1
-# The spline's coordinates (u - SHEAR v, V_SCALE v) and kernel on each
-# branch (module docstring, Method).
-SHEAR = {BELOW: 0.5, ABOVE: 1.0}
-V_SCALE = {BELOW: 1.0, ABOVE: 0.25}
-KERNEL = {BELOW: "thin_plate_spline", ABOVE: "cubic"}
+# The spline's coordinates (u - SHEAR v, V_SCALE v) and kernel (module
+# docstring, Method): "large s" for a layer whose marches all lie at
+# s >= LARGE_S (the s from which growth 'auto' rolls:
+# solver.options.AUTO_ROLLING_FROM_S, not imported so that a query does not
+# load the solver), "small s" for one that reaches below.
+LARGE_S = 2.0
+SHEAR = {"small s": 0.5, "large s": 1.0}
+V_SCALE = {"small s": 1.0, "large s": 0.25}
+KERNEL = {"small s": "thin_plate_spline", "large s": "cubic"}
 
 
 def jkr_radius(W_over_muR):
@@ -132,10 +139,16 @@ def v_of(s, W_over_muR):
     return np.log(np.asarray(s, float) + KAPPA * jkr_radius(W_over_muR))
 
 
-def spline_coordinates(u, v, branch: int) -> np.ndarray:
-    """The points (u, v) in the coordinates of the branch's spline, (N, 2)."""
+def spline_map(layer_s) -> str:
+    """Which spline coordinates and kernel a layer with marches at `layer_s` gets."""
+    return "large s" if np.min(layer_s) >= LARGE_S else "small s"
+
+
+def spline_coordinates(u, v, which: str) -> np.ndarray:
+    """The points (u, v) in the coordinates of the spline `which`
+    (spline_map), (N, 2)."""
     u, v = np.ravel(u), np.ravel(v)
-    return np.column_stack([u - SHEAR[branch] * v, V_SCALE[branch] * v])
+    return np.column_stack([u - SHEAR[which] * v, V_SCALE[which] * v])
 
 
 def v_limits(s):
@@ -262,13 +275,14 @@ def build_grid(marches) -> Grid:
     gv = np.linspace(v.min(), v.max(), GRID_V)
     UU, VV = np.meshgrid(gu, gv, indexing="ij")
     c_d, c_phi, lims = [], [], {k: [] for k in ("lo", "hi", "a_hi", "a_lo", "phi_hi")}
-    for (b, _), m in zip(pairs, layers):
+    for m in layers:
         um, vm = np.log(m.W_over_muR), v_of(m.s, m.W_over_muR)
-        rbf = RBFInterpolator(spline_coordinates(um, vm, b),
+        which = spline_map(m.s)
+        rbf = RBFInterpolator(spline_coordinates(um, vm, which),
                               np.column_stack(corrections(m.W_over_muR, m.s, m.d_over_R,
                                                           m.phi_deg)),
-                              kernel=KERNEL[b], degree=1)
-        vals = rbf(spline_coordinates(UU, VV, b))
+                              kernel=KERNEL[which], degree=1)
+        vals = rbf(spline_coordinates(UU, VV, which))
         c_d.append(vals[:, 0].reshape(UU.shape))
         c_phi.append(vals[:, 1].reshape(UU.shape))
         for key, col, f in (("lo", um, np.min), ("hi", um, np.max), ("a_hi", m.a_over_R, np.max),

@@ -218,8 +218,8 @@ class Bulk:
     def dense_tangents(self, x: np.ndarray):
         """K_uu and K_up as local_tangents gives them, by the dense products
         B^T A B and B^T cof(F) psi with A = neohooke.tangent: the plain form
-        the structured kernel is checked and timed against (about 1.5 times
-        its cost)."""
+        the structured kernel is checked and timed against
+        (benchmarks/kernels.py)."""
         if not hasattr(self, "_B"):
             E, Q = self.dV.shape
             B = np.zeros((E, Q, 5, 12))

@@ -121,17 +121,21 @@ _MKL = None  # the pardiso entry point, or False when MKL is not there
 
 def _find_mkl_rt():
     """Candidate paths of MKL's runtime library: the user's choice
-    (PYPARDISO_MKL_RT), the environment's own lib folder (where the mkl
-    wheel puts it), the system's, and last a search below the environment
-    (a recursive listing of site-packages: a tenth of a second or more)."""
+    (PYPARDISO_MKL_RT), the environment's own library folder (where the mkl
+    wheel puts it: lib/, or Library/bin/ on Windows), else the system's,
+    and last a search below the environment (a recursive listing of
+    site-packages: a tenth of a second or more)."""
     chosen = os.environ.get("PYPARDISO_MKL_RT")
     if chosen:
         return [chosen]
-    own = sorted(glob.glob(f"{sys.prefix}/[Ll]ib/*mkl_rt*"), key=len)
+    own = sorted(glob.glob(f"{sys.prefix}/[Ll]ib/*mkl_rt*")
+                 + glob.glob(f"{sys.prefix}/Library/bin/*mkl_rt*"), key=len)
+    if own:
+        return own
     system = ctypes.util.find_library("mkl_rt")
-    found = own + ([system] if system else [])
-    return found or sorted(glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True),
-                           key=len)
+    if system:
+        return [system]
+    return sorted(glob.glob(f"{sys.prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True), key=len)
 
 
 def _pardiso():

@@ -49,7 +49,7 @@ class MeshOptions:
               where the contact is large reach further, and a smooth
               change of q keeps G smooth.  q_outer < q refines instead:
               past the equator the contact line's reference radius grows
-              slowly (r ~ 1.4 R at 90 deg, ~2 R at 150 deg at s = 100)
+              slowly (r ~ 1.4 R at 90 deg, ~1.8 R at 160 deg at s = 100)
               while phi grows fast, so one edge of ratio q covers many
               degrees there; the surface cells are then (q - 1)/(q_outer - 1)
               times longer in depth than wide.

@@ -118,6 +118,9 @@ class SweepSpec:
             if self.solver.growth == "loading":
                 raise ValueError("band_from_s applies to rolling marches (growth 'rolling' or "
                                  "'auto')")
+            if self.solver.tension_samples:
+                raise ValueError("band_from_s gives rolling marches, which take no tension "
+                                 "samples (growth loading)")
             object.__setattr__(self, "band_from_s", float(self.band_from_s))
         if self.a_max <= self.solver.a_seed:
             raise ValueError(f"a_max = {self.a_max} must exceed the seeded contact "
@@ -303,7 +306,7 @@ HOLDOUT_S = (0.005, 0.05, 0.5, 1.5, 4.0, 15.0, 70.0)
 # And s = 15, where the band's marches' reach rises fastest with s (140 deg
 # at s = 10, 153 deg at s = 20): a held-out march at s = 15 past the s = 10
 # march's reach was answered 1.3% off in a (at 145 deg); with s = 15
-# marched, one at s = 12.5 within 0.6% (held out instead).
+# marched, the held-out s = 12.5 is within 0.74% (benchmarks/query_reach.py).
 PUBLISHED_S = tuple(sorted(BASE_S + (1.5, 15.0, 30.0)))
 PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5, 15.0} | {1.75, 2.5, 12.5, 35.0}))
 # deg, the contact-line polar angle: the ceiling, so that the marches on the
@@ -319,10 +322,10 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # between such rows was 1.5% off in a at 149 deg).  From s = 10 up, where
 # a finer band (1.0075) moves W/(mu R) and d/R by less than 0.3% as far as
 # both reach (research/past_equator/band_table.py); s = 5 would gain too,
-# but then the held-out s = 4 would lie between marches on two meshes.  The query reads the band's marches
-# across s in the coordinates of query/interpolant.py (in (u, v) itself a
-# march at s = 35 was 2.5% off in d from the others without s = 30;
-# research/s_interp/).
+# but then the held-out s = 4 would lie between marches on two meshes.
+# The query reads the band's marches across s in the coordinates of
+# query/interpolant.py (in (u, v) itself a march at s = 35 was 2.5% off in
+# d from the others without s = 30; research/s_interp/).
 BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7}
 BAND_TIP_RINGS = 2
 PUBLISHED_BAND_FROM_S = 10.0
@@ -456,8 +459,8 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
     """The spec with the command line's explicit choices put in (explicit
     thickness or Poisson values are the user's own dimension: the preset's
     held-out values of it do not carry over; an explicit ring ratio or
-    growth is the user's for every march: the preset's band for its rolling
-    marches does not carry over)."""
+    growth other than the preset's is the user's for every march: the
+    preset's band for its rolling marches does not carry over)."""
     if thickness_values is not None:
         spec = replace(spec, thickness_values=tuple(thickness_values), holdout_thickness=())
     if poisson_values is not None:
@@ -476,7 +479,7 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
     # An explicit s grid is the user's own sweep: the preset's held-out
     # marches (chosen between the preset's s values) do not carry over.
     keep_held = holdout_s is not None or s_values is None
-    if q is not None or growth is not None:
+    if q is not None or (growth is not None and growth != spec.solver.growth):
         spec = replace(spec, band_from_s=None)
     return replace(spec, s_values=spec.s_values if s_values is None else s_values,
                    a_max=spec.a_max if a_max is None else a_max, solver=solver,

@@ -416,9 +416,9 @@ def test_the_example_data_set(tmp_path):
 
 
 def test_the_example_data_set_is_what_its_script_makes(tmp_path):
-    """data/examples/make_example.py makes the shipped example file again
-    from the shipped table (its README says so): each value to the last
-    printed digit (1e-4 um)."""
+    """data/examples/make_example.py makes the shipped example file again,
+    byte for byte, from the shipped table (its README says so): a remade
+    table or query must remake the example too."""
     import subprocess
     import sys
     from pathlib import Path
@@ -428,13 +428,7 @@ def test_the_example_data_set_is_what_its_script_makes(tmp_path):
     done = subprocess.run([sys.executable, str(root / "data" / "examples" / "make_example.py"),
                            "-o", str(out)], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    shipped = (root / "data" / "examples" / "style-like-beads.csv").read_text().splitlines()
-    made = out.read_text().splitlines()
-    assert [x for x in made if x.startswith("#")] == [x for x in shipped if x.startswith("#")]
-    rows = [[r.split(",") for r in f if not r.startswith("#")][1:] for f in (shipped, made)]
-    assert [r[:2] for r in rows[0]] == [r[:2] for r in rows[1]]
-    np.testing.assert_allclose(np.array([r[2:] for r in rows[1]], float),
-                               np.array([r[2:] for r in rows[0]], float), rtol=0, atol=1.5e-4)
+    assert out.read_bytes() == (root / "data" / "examples" / "style-like-beads.csv").read_bytes()
 
 
 def test_a_gel_the_table_cannot_fit_does_not_stop_the_others(interp, short_table, tmp_path):

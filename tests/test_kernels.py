@@ -60,13 +60,18 @@ def test_tangent_is_residual_derivative_and_symmetric(any_gel):
     assert abs(K - K.T).max() < 1e-10 * abs(K).max()
 
 
-def test_structured_tangent_is_the_dense_product(any_gel):
+@pytest.mark.parametrize("mu", [1.0, 3.7])
+def test_structured_tangent_is_the_dense_product(any_gel, mu):
     """The element kernel that uses the zeros of B and of d2J/dF2 gives the
-    dense B^T A B (and B^T cof psi) to round-off, at a strained state."""
-    bulk = any_gel.bulk
+    dense B^T A B (and B^T cof psi) to round-off, cell by cell, at a
+    strained state, for a shear modulus other than 1 too."""
+    from contactst.solver.bulk import Bulk
+
+    bulk = Bulk(any_gel.mesh, mu=mu, poisson=any_gel.poisson)
     x = random_state(any_gel, 5e-2)
     for fast, dense in zip(bulk.local_tangents(x), bulk.dense_tangents(x)):
-        assert np.abs(fast - dense).max() < 1e-13 * np.abs(dense).max()
+        scale = np.abs(dense).max(axis=(1, 2), keepdims=True)
+        assert np.all(np.abs(fast - dense) < 1e-13 * scale)
 
 
 def test_reference_state_is_equilibrium(small_gel):

@@ -100,3 +100,24 @@ def test_the_ordering_with_the_cheaper_factorisation_is_kept(saddle):
     kept = solver._analysis
     assert kept.factor_mflop == min(costs.values())
     assert costs[int(kept.iparm[1])] == kept.factor_mflop
+
+
+def test_mkl_runtime_is_looked_for_in_the_environment_first(tmp_path, monkeypatch):
+    """The user's PYPARDISO_MKL_RT, else the environment's own library
+    folder (lib/ or Windows' Library/bin/), shortest name first."""
+    from contactst.solver import linalg
+
+    monkeypatch.delenv("PYPARDISO_MKL_RT", raising=False)
+    monkeypatch.setattr(linalg.sys, "prefix", str(tmp_path))
+    (tmp_path / "lib").mkdir()
+    for name in ("libmkl_rt.so.2", "libmkl_rt.so"):
+        (tmp_path / "lib" / name).touch()
+    assert linalg._find_mkl_rt() == [str(tmp_path / "lib" / "libmkl_rt.so"),
+                                     str(tmp_path / "lib" / "libmkl_rt.so.2")]
+    win = tmp_path / "win"
+    (win / "Library" / "bin").mkdir(parents=True)
+    (win / "Library" / "bin" / "mkl_rt.2.dll").touch()
+    monkeypatch.setattr(linalg.sys, "prefix", str(win))
+    assert linalg._find_mkl_rt() == [str(win / "Library" / "bin" / "mkl_rt.2.dll")]
+    monkeypatch.setenv("PYPARDISO_MKL_RT", "/opt/mkl/libmkl_rt.so")
+    assert linalg._find_mkl_rt() == ["/opt/mkl/libmkl_rt.so"]

@@ -59,17 +59,31 @@ def query_s(m, interp) -> np.ndarray:
 
 
 def test_round_trip_returns_the_table_rows(table, interp):
-    """The spline is exact at the rows; what is left is the grid's reading.
-    Past 145 deg a = R sin phi falls steeply (its relative error is cot phi
-    times the angle's) and a band march's rows lie 0.06 apart in ln W: there
-    a within 0.5%, elsewhere 0.1%."""
+    """The spline is exact at the rows; what is left is the grid's reading:
+    d to 0.1%, the contact line's angle to 0.15 deg (past the equator a =
+    R sin phi falls steeply, its relative error cot phi times the angle's;
+    below the equator a to 0.1%)."""
     m = read_marches(table)
-    d, a, code, _ = interp.evaluate(m.W_over_muR, query_s(m, interp))
+    s = query_s(m, interp)
+    d, a, code, _ = interp.evaluate(m.W_over_muR, s)
     assert np.all(code == INSIDE)
     assert np.max(np.abs(d / m.d_over_R - 1)) < 1e-3
-    steep = m.phi_deg > 145.0
-    assert np.max(np.abs(a / m.a_over_R - 1)[~steep]) < 1e-3
-    assert np.max(np.abs(a / m.a_over_R - 1)[steep]) < 5e-3
+    assert np.max(np.abs(interp.contact_angle(m.W_over_muR, s, d) - m.phi_deg)) < 0.15
+    below = m.phi_deg <= 90.0
+    assert np.max(np.abs(a / m.a_over_R - 1)[below]) < 1e-3
+
+
+def test_the_spline_map_follows_the_layers_s():
+    """Marches all at large s get the sheared map, whatever the table's
+    seam (a rolling sweep from s = 10 up has none); LARGE_S is where growth
+    'auto' rolls."""
+    from contactst._query.interpolant import LARGE_S, spline_map
+    from contactst.solver.options import AUTO_ROLLING_FROM_S
+
+    assert LARGE_S == AUTO_ROLLING_FROM_S
+    assert spline_map(np.array([10.0, 20.0, 100.0])) == "large s"
+    assert spline_map(np.array([2.0, 5.0])) == "large s"
+    assert spline_map(np.array([0.0, 1.0, 10.0])) == "small s"
 
 
 def test_held_out_fe_solves_within_one_percent(table, interp):

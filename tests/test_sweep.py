@@ -14,6 +14,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import h5py
@@ -150,7 +151,8 @@ def _run_until_stored(path: Path, n: int, sig: int) -> int:
     # ignored, and Python then keeps it ignored: give the child the default
     # disposition back, so that it raises KeyboardInterrupt as under Ctrl-C.
     proc = subprocess.Popen(_sweep_cmd(path), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            env=ONE_THREAD, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            env=ONE_THREAD,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while _n_stored(path) < n and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -524,6 +526,12 @@ def test_the_band_is_for_the_rolling_marches_from_its_s_up():
         SweepSpec.from_json(json.dumps(other))
     assert with_overrides(spec, q=1.15).band_from_s is None
     assert with_overrides(spec, growth="loading").band_from_s is None
+    assert with_overrides(spec, growth="auto").band_from_s == PUBLISHED_BAND_FROM_S
+    from contactst._api import sweep_spec
+    assert sweep_spec("published", tip_rings=0).band_from_s is None
+    assert sweep_spec("published", tension_samples=8).band_from_s is None
+    with pytest.raises(ValueError, match="tension samples"):
+        replace(spec, solver=replace(spec.solver, tension_samples=8))
     assert with_overrides(spec, s_values=(20.0, 50.0)).band_from_s == PUBLISHED_BAND_FROM_S
     with pytest.raises(ValueError, match="band_from_s"):
         SweepSpec(s_values=(1.0,), band_from_s=1.0, solver=spec.solver)
