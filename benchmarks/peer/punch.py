@@ -593,7 +593,6 @@ def profile_contactst(c: ContactstPunch, repeat: int) -> dict:
     import cProfile
     import io
     import pstats
-    from contactst.solver import neohooke
     prof = cProfile.Profile()
     prof.enable()
     its = sum(c.newton()["iterations"] for _ in range(repeat))
@@ -607,18 +606,18 @@ def profile_contactst(c: ContactstPunch, repeat: int) -> dict:
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(15)
     print(buf.getvalue())
     b, x = c.bulk, c.x
-    steps = {k: [] for k in ("fields H, q (sparse B x)", "material tangent A (neohooke.tangent)",
-                             "element matrices (matmul, einsum)", "pack (hstack)",
-                             "scatter (take + bincount + CSR)")}
+    # local_tangents computes H, q itself: its element matrices are its
+    # time less that of fields()
+    steps = {k: [] for k in ("fields H, q (sparse B x)",
+                             "element matrices (Bulk.local_tangents less fields)",
+                             "pack (hstack)", "scatter (take + bincount + CSR)")}
     for _ in range(repeat):
-        t0 = time.perf_counter(); H, q = b.fields(x)
-        t1 = time.perf_counter(); A = neohooke.tangent(H, q, b.mu)
-        t2 = time.perf_counter(); Kuu, Kup = b.local_tangents(x)
-        t3 = time.perf_counter(); vals = b._pack(Kuu, Kup)
-        t4 = time.perf_counter(); c.pattern.csr(np.concatenate([vals[c.take], c._zeros]))
-        t5 = time.perf_counter()
-        del A
-        for k, v in zip(steps, (t1 - t0, t2 - t1, (t3 - t2) - (t2 - t0), t4 - t3, t5 - t4)):
+        t0 = time.perf_counter(); b.fields(x)
+        t1 = time.perf_counter(); Kuu, Kup = b.local_tangents(x)
+        t2 = time.perf_counter(); vals = b._pack(Kuu, Kup)
+        t3 = time.perf_counter(); c.pattern.csr(np.concatenate([vals[c.take], c._zeros]))
+        t4 = time.perf_counter()
+        for k, v in zip(steps, (t1 - t0, (t2 - t1) - (t1 - t0), t3 - t2, t4 - t3)):
             steps[k].append(v)
     split = {k: median(v) for k, v in steps.items()}
     print("contactst tangent assembly, by step [s]:",
