@@ -18,35 +18,19 @@ from __future__ import annotations
 
 import argparse
 import json
-from dataclasses import replace
+import sys
 from itertools import combinations
 from pathlib import Path
 
-import numpy as np
 from joblib import Parallel, delayed
-from scipy.interpolate import PchipInterpolator
 
-from contactst._sweep.grid import BAND, BAND_TIP_RINGS, PUBLISHED_MESH
-from contactst.solver import SolverOptions, run_march
+from contactst._sweep.grid import BAND, BAND_TIP_RINGS
+
+sys.path.insert(0, str(Path(__file__).parent))
+from band_table import format_differences, largest_difference, march  # noqa: E402
 
 Q_OUTER = (1.015, BAND["q_outer"], 1.0075)
 PHI_UP_TO = (120.0, 130.0, 135.0, 140.0, 150.0)
-
-
-def march(s: float, q_outer: float) -> dict:
-    mesh = replace(PUBLISHED_MESH, **(BAND | {"q_outer": q_outer}))
-    r = run_march(s, 170.0, SolverOptions(mesh=mesh, growth="rolling", tip_rings=BAND_TIP_RINGS))
-    return {"s": s, "q_outer": q_outer, "reach_deg": float(np.degrees(r.phi[-1])),
-            "failure": r.failure, "phi_deg": np.degrees(r.phi).tolist(),
-            "W_over_muR": r.W_over_muR.tolist(), "d_over_R": r.d_over_R.tolist()}
-
-
-def largest_difference(a: dict, b: dict, up: float) -> dict:
-    """max |a/b - 1| of W and d at phi = 90, 91, ... up to `up` deg."""
-    phi = np.arange(90.0, up + 0.5, 1.0)
-    return {key: float(np.max(np.abs(PchipInterpolator(a["phi_deg"], a[key])(phi)
-                                     / PchipInterpolator(b["phi_deg"], b[key])(phi) - 1)))
-            for key in ("W_over_muR", "d_over_R")}
 
 
 def main() -> None:
@@ -72,8 +56,7 @@ def main() -> None:
         print(f"s = {s:g}: reach " + ", ".join(f"{q:g}: {mine[q]['reach_deg']:.1f}"
                                               for q in Q_OUTER)
               + " deg; the table's band against the finest: "
-              + "; ".join(f"to {k} deg W {v['W_over_muR']:.2%} d {v['d_over_R']:.2%}"
-                          for k, v in table_vs_finest.items()))
+              + format_differences(table_vs_finest))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w") as fh:
         json.dump(out, fh, indent=1)

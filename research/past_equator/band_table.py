@@ -43,21 +43,25 @@ def march(s: float, q_outer: float) -> dict:
             "d_over_R": r.d_over_R.tolist()}
 
 
+def largest_difference(a: dict, b: dict, up: float) -> dict:
+    """max |a/b - 1| of W and d at phi = 90, 91, ... up to `up` deg
+    (monotone interpolation in phi along each march)."""
+    phi = np.arange(90.0, up + 0.5, 1.0)
+    return {key: float(np.max(np.abs(PchipInterpolator(a["phi_deg"], a[key])(phi)
+                                     / PchipInterpolator(b["phi_deg"], b[key])(phi) - 1)))
+            for key in ("W_over_muR", "d_over_R")}
+
+
+def format_differences(diff: dict) -> str:
+    """A differences() (or largest_difference by angle) dict on one line."""
+    return "; ".join(f"to {k} deg W {v['W_over_muR']:.2%} d {v['d_over_R']:.2%}"
+                     for k, v in diff.items())
+
+
 def differences(a: dict, b: dict) -> dict:
-    """max |a/b - 1| of W and d at phi = 90, 91, ... up to each of PHI_UP_TO."""
+    """largest_difference up to each of PHI_UP_TO that both marches reach."""
     top = min(a["phi_deg"][-1], b["phi_deg"][-1])
-    out = {}
-    for up in PHI_UP_TO:
-        if up > top:
-            continue
-        phi = np.arange(90.0, up + 0.5, 1.0)
-        row = {}
-        for key in ("W_over_muR", "d_over_R"):
-            fa = PchipInterpolator(a["phi_deg"], a[key])(phi)
-            fb = PchipInterpolator(b["phi_deg"], b[key])(phi)
-            row[key] = float(np.max(np.abs(fa / fb - 1)))
-        out[f"{up:g}"] = row
-    return out
+    return {f"{up:g}": largest_difference(a, b, up) for up in PHI_UP_TO if up <= top}
 
 
 def main() -> None:
@@ -77,8 +81,7 @@ def main() -> None:
                               "check_reach_deg": check["reach_deg"], "n_dofs": band["n_dofs"],
                               "band_vs_finer_band": diff, "marches": [band, check]}
         print(f"s = {s:g}: reach {band['reach_deg']:.1f} deg (finer band {check['reach_deg']:.1f}); "
-              + "; ".join(f"to {k} deg W {v['W_over_muR']:.2%} d {v['d_over_R']:.2%}"
-                          for k, v in diff.items()))
+              + format_differences(diff))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w") as fh:
         json.dump(out, fh, indent=1)
