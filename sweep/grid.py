@@ -241,7 +241,7 @@ class SweepSpec:
                 d[f"holdout_{a}"] = list(getattr(self, f"holdout_{a}"))
         if self.band_from_s is not None:  # absent in files written before it existed
             d["band_from_s"] = self.band_from_s
-            d["band"] = dict(BAND, tip_rings=BAND_TIP_RINGS)
+            d["band"] = band_record()
         return d
 
     def to_json(self) -> str:
@@ -253,9 +253,9 @@ class SweepSpec:
         if d.get("mesh_from_s"):
             raise ValueError("this sweep used a per-s mesh (mesh_from_s), an experiment "
                              "this version does not run (see research/)")
-        if "band" in d and d["band"] != dict(BAND, tip_rings=BAND_TIP_RINGS):
+        if "band" in d and d["band"] != band_record():
             raise ValueError(f"this sweep's rolling marches ran on another band ({d['band']}) "
-                             f"than this version's ({dict(BAND, tip_rings=BAND_TIP_RINGS)})")
+                             f"than this version's ({band_record()})")
         return cls(s_values=tuple(d["s_values"]), a_max=d["a_max"],
                    solver=SolverOptions.from_dict(d["solver"]),
                    holdout_s=tuple(d.get("holdout_s", ())), phi_max=d.get("phi_max"),
@@ -313,7 +313,7 @@ PUBLISHED_HOLDOUT_S = tuple(sorted(set(HOLDOUT_S) - {1.5, 15.0} | {1.75, 2.5, 12
 # band (below) go as far as their states stay admissible
 PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # The band: past the equator the contact line's reference radius grows
-# slowly (about 1.4 R at 90 deg, 1.8 R at 150 deg) while phi grows fast, so
+# slowly (about 1.4 R at 90 deg, 1.8 R at 160 deg) while phi grows fast, so
 # the rolling marches from PUBLISHED_BAND_FROM_S up bring the ring ratio
 # down to 1.01 between 1.3 and 1.7 R (where the contact line lies past
 # about 100 deg), with the two layers of cells at the contact line exempt
@@ -329,6 +329,13 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7}
 BAND_TIP_RINGS = 2
 PUBLISHED_BAND_FROM_S = 10.0
+
+
+def band_record() -> dict:
+    """The band as a sweep file's spec records it."""
+    return dict(BAND, tip_rings=BAND_TIP_RINGS)
+
+
 # The published table's mesh: the fine zone out to 3.5 R, and fewer unknowns
 # where the field is smooth (about 30% fewer; the marches' W/(mu R) and d/R
 # within 0.1% of the fuller mesh's, their reach unchanged:
@@ -388,7 +395,7 @@ def preset(name: str) -> SweepSpec:
                 finer rings, BAND) and the fine zone out to 3.5 R, with fewer
                 unknowns where the field is smooth (PUBLISHED_MESH:
                 past the equator the contact line's reference radius
-                reaches about 2 R),
+                reaches about 1.8 R),
                 with the contact line's cells of the loading marches
                 exempt from the fold guard (PUBLISHED_TIP_RINGS) and those
                 marches stopped by their global checks instead;
