@@ -93,6 +93,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from contactst.solver.options import AUTO_ROLLING_FROM_S
 from contactst.theory import style_contact_radius, style_depth
 
 KAPPA = 0.05
@@ -121,10 +122,9 @@ REACH_RULE = "common"
 BELOW, ABOVE = 0, 1
 # The spline's coordinates (u - SHEAR v, V_SCALE v) and kernel (module
 # docstring, Method): "large s" for a layer whose marches all lie at
-# s >= LARGE_S (the s from which growth 'auto' rolls:
-# solver.options.AUTO_ROLLING_FROM_S, not imported so that a query does not
-# load the solver), "small s" for one that reaches below.
-LARGE_S = 2.0
+# s >= LARGE_S (the s from which growth 'auto' rolls), "small s" for one
+# that reaches below.
+LARGE_S = AUTO_ROLLING_FROM_S
 SHEAR = {"small s": 0.5, "large s": 1.0}
 V_SCALE = {"small s": 1.0, "large s": 0.25}
 KERNEL = {"small s": "thin_plate_spline", "large s": "cubic"}
