@@ -80,8 +80,8 @@ def main() -> None:
         out["s"][f"{s:g}"] = {"reach_deg": band["reach_deg"], "failure": band["failure"],
                               "check_reach_deg": check["reach_deg"], "n_dofs": band["n_dofs"],
                               "band_vs_finer_band": diff, "marches": [band, check]}
-        print(f"s = {s:g}: reach {band['reach_deg']:.1f} deg (finer band {check['reach_deg']:.1f}); "
-              + format_differences(diff))
+        print(f"s = {s:g}: reach {band['reach_deg']:.1f} deg "
+              f"(finer band {check['reach_deg']:.1f}); " + format_differences(diff))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w") as fh:
         json.dump(out, fh, indent=1)
