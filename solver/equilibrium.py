@@ -33,6 +33,7 @@ from .contact import BondedSet, sphere_centre
 from .gel import Gel
 from .guard import Guard, Inadmissible
 from .linalg import Factorization, LinearSolveError, LinearSolver, SymmetricUpper
+from .low_rank import BondUpdate
 
 CHORD_CONTRACTION = 0.2
 # Relative residuals the linear solves must reach.  A Newton step needs
@@ -45,6 +46,17 @@ CHORD_CONTRACTION = 0.2
 # solved tightly.
 STEP_RTOL = 1e-2
 PATH_RTOL = 1e-6
+# A factorisation is carried across at most this many new bonds (a rolled
+# edge bonds two nodes): the update has rank 2 (2 k + 1) for k nodes.
+MAX_CARRIED_NODES = 2
+# ... and only from an iterate whose delta is within this fraction of the
+# state's.  The stiffness of the carried factorisation is then within 1.4e-4
+# of the state's own (about half the relative difference in delta; loading
+# marches at s = 0.1 and 1), which moves the Hermite estimate of the loading
+# work, the energy check's, by about 1e-5 of itself (its own error is
+# 1e-4 - 1e-3 at large contacts).  Two thirds to nine tenths of the bonds of
+# a loading march are carried.
+CARRY_DELTA_RTOL = 1e-3
 
 
 class ConvergenceError(RuntimeError):
@@ -108,7 +120,15 @@ class _MarchPattern:
         self.slot_own[both] = np.searchsorted(keys, gr[both] * n + gc[both])
         self.diag_slot = np.searchsorted(keys, diag * n + diag)
         # the entries that change with the bonded set
-        self.S = np.nonzero(both & (surf[rows] | surf[cols]))[0]
+        self.S = S = np.nonzero(both & (surf[rows] | surf[cols]))[0]
+        # Upper-triangle positions of march-wide slots (-1: below the
+        # diagonal, or dropped), and those of every entry as if nothing
+        # were bonded: for_bonds recomputes only the entries in S.
+        self.up = np.full(self.nnz + 1, -1, dtype=np.int64)
+        self.up[up] = np.arange(up.size)
+        self.slot_up_own = self.up[self.slot_own]
+        self._rS, self._cS = rows[S], cols[S]
+        self._gS = (g[self._rS], g[self._cS])
 
     def for_bonds(self, bonds: BondedSet) -> dict:
         """Slots and signs of the element entries for one bonded set, in the
@@ -120,19 +140,16 @@ class _MarchPattern:
         br[bonds.nodes] = True
         bz &= ~self.fixed
         br &= ~self.fixed
-        S = self.S
-        r, c = self.rows[S], self.cols[S]
-        R = np.where(bz[r], self.D, self.g[r])
-        C = np.where(bz[c], self.D, self.g[c])
+        S, up = self.S, self.up
+        r, c = self._rS, self._cS
+        R = np.where(bz[r], self.D, self._gS[0])
+        C = np.where(bz[c], self.D, self._gS[1])
         sS = np.searchsorted(self.keys, R * self.n + C)
         sS[br[r] | br[c]] = self.dummy
-        slot = self.slot_own.copy()
-        slot[S] = sS
-        weight = np.ones(slot.size)
+        slot_up = self.slot_up_own.copy()
+        slot_up[S] = up[sS]
+        weight = np.ones(slot_up.size)
         weight[S] = np.where(bz[r] ^ bz[c], -1.0, 1.0)
-        up = np.full(self.nnz + 1, -1, dtype=np.int64)
-        up[self.upper_take] = np.arange(self.upper_take.size)
-        slot_up = up[slot]
         nb = self.n_bulk
         take_b = np.nonzero(slot_up[:nb] >= 0)[0]
         take_s = np.nonzero(slot_up[nb:] >= 0)[0]
@@ -202,7 +219,9 @@ class BorderedLU:
                  linear: LinearContext | None = None):
         self.bonds = bonds
         self.version = bonds.version
+        self.n_bonded = bonds.nodes.size
         self.delta = np.nan  # the depth of the state it was factorised at, where known
+        self.fresh = True  # a factorisation of its own (not carried across a bond)
         self._z2 = None
         try:
             if linear is None:
@@ -213,6 +232,30 @@ class BorderedLU:
                 self._z2 = self.lu.solve(self._e(), PATH_RTOL)
         except LinearSolveError as err:
             raise ConvergenceError(f"tangent: {err}") from err
+
+    def carried(self, linear: LinearContext | None) -> "BorderedLU | None":
+        """This factorisation carried to its bonded set's newly bonded
+        nodes (bonded since it was made, the state unchanged), by a
+        low-rank update (low_rank.BondUpdate) instead of a new
+        factorisation; None where that does not apply (the reference back
+        end, nothing or too much bonded since, a carried one already)."""
+        bonds = self.bonds
+        new = bonds.nodes[self.n_bonded:]
+        if (linear is None or not linear.solver.fast or not self.fresh
+                or not isinstance(self.lu, _Embedded) or not 0 < new.size <= MAX_CARRIED_NODES):
+            return None
+        pattern = linear._pattern
+        g = pattern.g
+        r, z = g[new], g[new + pattern.n_nodes]
+        try:
+            update = BondUpdate(self.lu.fact.A, self.lu.fact, r[r >= 0], z[z >= 0], pattern.D)
+        except LinearSolveError:
+            return None
+        lu = object.__new__(BorderedLU)
+        lu.bonds, lu.version, lu.n_bonded = bonds, bonds.version, bonds.nodes.size
+        lu.delta, lu.fresh, lu._z2 = self.delta, False, None
+        lu.lu = _Embedded(update, g[bonds.free], pattern.n)
+        return lu
 
     def _e(self) -> np.ndarray:
         e = np.zeros(self.bonds.n_unknowns)
@@ -334,7 +377,13 @@ def solve_state(gel: Gel, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
             lu = BorderedLU(gel, bonds, x, linear)
             lu.delta = float(y[-1])
             fresh, n_fact = True, n_fact + 1
-        dy = -lu.solve(mode, b, row)
+        try:
+            dy = -lu.solve(mode, b, row)
+        except ConvergenceError:
+            if fresh:
+                raise
+            lu = None  # a kept (or carried) factorisation that does not solve: refresh
+            continue
         # Converged when the step is below xtol, or when the residual is at
         # round-off (pressure dofs of the tiny cells near the axis are
         # determined only to ~1e-9 by a residual of 1e-15).
@@ -373,9 +422,38 @@ def solve_state(gel: Gel, bonds: BondedSet, x0: np.ndarray, delta0: float, *,
 
 
 def fixed_contact_tangent(gel: Gel, bonds: BondedSet, state: State,
-                          linear: LinearContext | None = None):
-    """dx/d(delta) at fixed contact, the stiffness dP/d(delta) and the fresh
-    factorisation they came from (at this state, for this bonded set)."""
+                          linear: LinearContext | None = None, carry: BorderedLU | None = None):
+    """dx/d(delta) at fixed contact, the stiffness dP/d(delta) and the
+    factorisation they came from (at this state, for this bonded set).
+
+    `carry`, a factorisation for this bonded set before its latest bonds
+    made on the way to this state (within the Newton solve that reached
+    it), is carried across those bonds where it can be (BorderedLU.carried)
+    instead of factorising afresh, if it was made where delta was within
+    CARRY_DELTA_RTOL of this state's: the rate and stiffness are then the
+    tangent's at that iterate."""
+    lu = tangent_at(gel, bonds, state, linear, carry)
+    try:
+        return lu.path_rate(gel.n_dofs, gel.n_nodes), lu.stiffness, lu
+    except ConvergenceError:
+        if lu.fresh:
+            raise
+    # the carried factorisation's solve did not refine: factorise after all
+    lu = tangent_at(gel, bonds, state, linear)
+    return lu.path_rate(gel.n_dofs, gel.n_nodes), lu.stiffness, lu
+
+
+def tangent_at(gel: Gel, bonds: BondedSet, state: State, linear: LinearContext | None = None,
+               carry: BorderedLU | None = None) -> BorderedLU:
+    """The factorisation of the bordered tangent at `state` for `bonds`:
+    `carry` carried across the bonds made since it (BorderedLU.carried) if
+    it was made where delta was within CARRY_DELTA_RTOL of the state's,
+    else a new one."""
+    if (carry is not None and carry.bonds is bonds
+            and abs(state.delta - carry.delta) <= CARRY_DELTA_RTOL * abs(state.delta)):
+        lu = carry.carried(linear)
+        if lu is not None:
+            return lu
     lu = BorderedLU(gel, bonds, state.x, linear)
     lu.delta = state.delta
-    return lu.path_rate(gel.n_dofs, gel.n_nodes), lu.stiffness, lu
+    return lu

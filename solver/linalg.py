@@ -92,6 +92,15 @@ class SymmetricUpper:
         d = self._d if x.ndim == 1 else self._d[:, None]
         return self.U @ x + self.U.T @ x - d * x
 
+    def rows(self, idx: np.ndarray) -> np.ndarray:
+        """Rows idx of A, dense (len(idx), n): A's columns idx (A is
+        symmetric), by one product with those unit vectors (slicing U's
+        columns would scan all of U per column)."""
+        idx = np.asarray(idx)
+        E = np.zeros((self.shape[0], idx.size))
+        E[idx, np.arange(idx.size)] = 1.0
+        return np.ascontiguousarray((self @ E).T)
+
     def tocsc(self) -> sp.csc_matrix:
         return (self.U + sp.triu(self.U, k=1).T).tocsc()
 

@@ -87,7 +87,9 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             w_load = gel.energy(loaded.x) if prev is None else \
                 w_load + _loading_work(start, loaded, prev)
             bonds.bond(node, offset)
-            rate, k_load, lu = fixed_contact_tangent(gel, bonds, loaded, linear)
+            rate, k_load, lu = fixed_contact_tangent(
+                gel, bonds, loaded, linear, carry=loaded.lu if loaded.factorizations else None)
+            bond_fact = int(lu.fresh)
             # Bonding a node where it touches leaves the loaded state in
             # equilibrium: the next loading step follows the path from there.
             here = PathPoint(loaded, rate, k_load, lu)
@@ -102,7 +104,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
                 # march does half the unloading work.  record_every > 1
                 # skips vertices too (see SolverOptions).
                 carry_its += loaded.iterations
-                carry_fact += loaded.factorizations + 1
+                carry_fact += loaded.factorizations + bond_fact
                 prev = here
                 k += 1
                 continue
@@ -138,7 +140,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             its += t_its
             n_fact += t_fact
             its += carry_its + loaded.iterations
-            n_fact += carry_fact + loaded.factorizations + 1
+            n_fact += carry_fact + loaded.factorizations + bond_fact
             carry_its = carry_fact = 0
             gamma = gel.energy(unloaded.x)
             if options.tip_rings:

@@ -52,7 +52,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .contact import BondedSet, polar_angle, sphere_centre
-from .equilibrium import BorderedLU, ConvergenceError, LinearContext, State, solve_state
+from .equilibrium import (BorderedLU, ConvergenceError, LinearContext, State, solve_state,
+                          tangent_at)
 from .gel import Gel
 from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
@@ -152,8 +153,9 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
     ts = np.linspace(0.0, 1.0, samples + 2)
     interior_kw = solve_kw | {"xtol": max(solve_kw["xtol"], INTERIOR_XTOL)}
     rates, its = [rate(state, 0.0)], 0
-    lu = BorderedLU(gel, bonds, state.x, solve_kw.get("linear"))  # the new bonded set's
-    n_fact = 1
+    # the new bonded set's, carried from the last one's where it can be
+    lu = tangent_at(gel, bonds, state, solve_kw.get("linear"), carry=state.lu)
+    n_fact = int(lu.fresh)
     t_now = 0.0
     for t in ts[1:]:
         sub = [t]
