@@ -8,11 +8,12 @@ published mesh, sweep/grid.py PUBLISHED_MESH) with a march's first contact
 bonded (SolverOptions.a_seed), each piece is called --repeat times, the
 pieces in turn, and the median time per call is reported (milliseconds):
 
-- the bulk's element tangents, by the structured kernel the solver uses
-  (Bulk.local_tangents) and by the dense product B^T A B it replaced
-  (Bulk.dense_tangents);
-- the rest of a tangent: the element matrices packed in pattern order, the
-  surface term's, and their assembly into the march's bordered matrix;
+- the bulk's element tangents in pattern order, by the structured kernel
+  the solver uses (Bulk.element_block, which writes each block where it
+  belongs) and by the dense product B^T A B it replaced
+  (Bulk.dense_tangents, then packed);
+- the rest of a tangent: the surface term's, and the assembly of both
+  into the march's bordered matrix;
 - one residual;
 - a whole refresh of the factorisation (the tangent, its assembly and
   PARDISO's numeric factorisation) and one solve with it (with the
@@ -35,6 +36,14 @@ from contactst.solver.equilibrium import LinearContext, _MarchPattern
 from contactst.solver.gel import Gel
 from contactst.solver.options import SolverOptions
 from contactst.solver.steps import seeded_contact
+
+
+def packed(Kuu: np.ndarray, Kup: np.ndarray) -> np.ndarray:
+    """Element matrices side by side in pattern order, as Bulk.element_block
+    lays them out."""
+    E = Kuu.shape[0]
+    return np.hstack([Kuu.reshape(E, -1), Kup.reshape(E, -1),
+                      Kup.transpose(0, 2, 1).reshape(E, -1)]).ravel()
 
 
 def median_ms(pieces: dict, repeat: int) -> dict:
@@ -66,12 +75,10 @@ def main() -> None:
     bonds, _ = seeded_contact(gel, SolverOptions().a_seed)
     pattern = _MarchPattern(gel)
     slots = pattern.for_bonds(bonds)
-    Kuu, Kup = bulk.local_tangents(x)
     bulk_values, surface_values = bulk.tangent_values(x), gel.surface_hessian_values(x)
     pieces = {
-        "element tangents, structured (the solver's)": lambda: bulk.local_tangents(x),
-        "element tangents, dense B^T A B": lambda: bulk.dense_tangents(x),
-        "packing in pattern order": lambda: bulk._pack(Kuu, Kup),
+        "element tangents, structured (the solver's)": lambda: bulk.element_block(x),
+        "element tangents, dense B^T A B, packed": lambda: packed(*bulk.dense_tangents(x)),
         "surface term's tangent": lambda: gel.surface_hessian_values(x),
         "assembly into the march's matrix": lambda: pattern.matrix(bulk_values, surface_values,
                                                                    slots),
@@ -85,9 +92,8 @@ def main() -> None:
         pieces["one solve, with its residual check"] = lambda: lu.solve(b, 1e-2)
     ms = median_ms(pieces, args.repeat)
     structured = ms["element tangents, structured (the solver's)"]
-    dense = ms["element tangents, dense B^T A B"]
-    rest = sum(ms[k] for k in ("packing in pattern order", "surface term's tangent",
-                               "assembly into the march's matrix"))
+    dense = ms["element tangents, dense B^T A B, packed"]
+    rest = sum(ms[k] for k in ("surface term's tangent", "assembly into the march's matrix"))
     report = {"s": args.s, "unknowns": int(bonds.n_unknowns), "cells": int(bulk.dV.shape[0]),
               "quadrature_points_per_cell": int(bulk.dV.shape[1]), "repeat": args.repeat,
               "linear_solver": linear.solver.backend, "median_ms": ms,

@@ -181,7 +181,8 @@ class Bulk:
 
     def local_tangents(self, x: np.ndarray):
         """Element matrices: K_uu (E, 12, 12) and K_up (E, 12, 3) (K_pp, if
-        compressible, does not depend on the state: made in __init__).
+        compressible, does not depend on the state: made in __init__), as
+        views of the packed block tangent_values reads (element_block).
 
         K_uu = integral of B^T A B, A = d2psi/dF2 = mu I - p d2J/dF2
         (neohooke.tangent).  Its mu I part is the constant mu B^T B; of
@@ -189,6 +190,15 @@ class Bulk:
         touch u_r or u_z only, so the state enters through three products
         of (6 x Q) blocks per cell instead of the dense 12 x 5Q ones: the
         u_z-u_z block is the constant one alone."""
+        block = self.element_block(x)
+        E = block.shape[0]
+        return block[:, :144].reshape(E, 12, 12), block[:, 144:180].reshape(E, 12, 3)
+
+    def element_block(self, x: np.ndarray) -> np.ndarray:
+        """Every cell's K_uu, K_up and K_pu = K_up^T, flattened side by side
+        (E, 216): the entries in the order of pattern(), written where they
+        are computed rather than packed afterwards (a copy of the whole
+        tangent, a fifth of its cost)."""
         H, q = self.fields(x)
         p = (self.mu + q) * self.dV
         # -p d2J/dF2 dV for the pairs (i, j) of components, as in neohooke.tangent
@@ -196,14 +206,17 @@ class Bulk:
         c04, c34 = -p * (1 + H[3]), -p * (1 + H[0])
         c14, c24 = p * H[2], p * H[1]
         Gr, Gz, Nr = self._Gr, self._Gz, self._Nr
+        E = q.shape[0]
+        block = np.empty((E, 216))
+        Kuu = block[:, :144].reshape(E, 12, 12)
+        Kup = block[:, 144:180].reshape(E, 12, 3)
+        Kpu = block[:, 180:].reshape(E, 3, 12)
         # u_r-u_r: the pairs (0, 4) and (1, 4), H_rr and H_rz with the hoop term
         M = np.matmul(self._NrT, c04[..., None] * Gr + c14[..., None] * Gz)
         # u_r-u_z: the pairs (1, 2), (4, 2) with dN/dr of u_z; (0, 3), (4, 3) with dN/dz
         Y = np.concatenate([c12[..., None] * Gz + c24[..., None] * Nr,
                             c03[..., None] * Gr + c34[..., None] * Nr], axis=1)
         Krz = np.matmul(Y.transpose(0, 2, 1), self._grad)
-        E = q.shape[0]
-        Kuu = np.empty((E, 12, 12))
         Kuu[:, :6, :6] = self._K0rr + M + M.transpose(0, 2, 1)
         Kuu[:, :6, 6:] = Krz
         Kuu[:, 6:, :6] = Krz.transpose(0, 2, 1)
@@ -212,8 +225,10 @@ class Bulk:
         dJ = np.concatenate([cof[0][..., None] * Gr + cof[1][..., None] * Gz
                              + cof[4][..., None] * Nr,
                              cof[2][..., None] * Gr + cof[3][..., None] * Gz], axis=2)
-        Kup = -np.matmul(dJ.transpose(0, 2, 1), self._psi_dV)
-        return Kuu, Kup
+        Kup[:] = np.matmul(dJ.transpose(0, 2, 1), self._psi_dV)
+        np.negative(Kup, out=Kup)
+        Kpu[:] = Kup.transpose(0, 2, 1)
+        return block
 
     def dense_tangents(self, x: np.ndarray):
         """K_uu and K_up as local_tangents gives them, by the dense products
@@ -237,7 +252,7 @@ class Bulk:
 
     def tangent_values(self, x: np.ndarray) -> np.ndarray:
         """Entries of the bulk tangent in the order of pattern()."""
-        values = self._pack(*self.local_tangents(x))
+        values = self.element_block(x).ravel()
         if self.compliance:
             values = np.concatenate([values, self._Kpp.ravel()])
         return values
@@ -254,9 +269,3 @@ class Bulk:
                 cols = np.concatenate([cols, np.tile(pd, 3).ravel()])
             self._pattern = (rows, cols)
         return self._pattern
-
-    @staticmethod
-    def _pack(Kuu, Kup):
-        E = Kuu.shape[0]
-        return np.hstack([Kuu.reshape(E, -1), Kup.reshape(E, -1),
-                          Kup.transpose(0, 2, 1).reshape(E, -1)]).ravel()

@@ -606,18 +606,17 @@ def profile_contactst(c: ContactstPunch, repeat: int) -> dict:
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(15)
     print(buf.getvalue())
     b, x = c.bulk, c.x
-    # local_tangents computes H, q itself: its element matrices are its
+    # element_block computes H, q itself: its element matrices are its
     # time less that of fields()
     steps = {k: [] for k in ("fields H, q (sparse B x)",
-                             "element matrices (Bulk.local_tangents less fields)",
-                             "pack (hstack)", "scatter (take + bincount + CSR)")}
+                             "element matrices in pattern order (Bulk.element_block less fields)",
+                             "scatter (take + bincount + CSR)")}
     for _ in range(repeat):
         t0 = time.perf_counter(); b.fields(x)
-        t1 = time.perf_counter(); Kuu, Kup = b.local_tangents(x)
-        t2 = time.perf_counter(); vals = b._pack(Kuu, Kup)
-        t3 = time.perf_counter(); c.pattern.csr(np.concatenate([vals[c.take], c._zeros]))
-        t4 = time.perf_counter()
-        for k, v in zip(steps, (t1 - t0, (t2 - t1) - (t1 - t0), t3 - t2, t4 - t3)):
+        t1 = time.perf_counter(); vals = b.element_block(x).ravel()
+        t2 = time.perf_counter(); c.pattern.csr(np.concatenate([vals[c.take], c._zeros]))
+        t3 = time.perf_counter()
+        for k, v in zip(steps, (t1 - t0, (t2 - t1) - (t1 - t0), t3 - t2)):
             steps[k].append(v)
     split = {k: median(v) for k, v in steps.items()}
     print("contactst tangent assembly, by step [s]:",
