@@ -66,7 +66,7 @@ bench-profile:
 # figure of where their time goes; about 2 minutes on one core.
 bench-published-mesh:
 	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --s 1 --growth auto --tip-rings 2 --r-fine 3.5 --out benchmarks/march-published-before-result.json
-	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --s 1 --growth auto --tip-rings 2 --published-mesh --out benchmarks/march-published-result.json
+	OMP_NUM_THREADS=1 $(PYTHON) benchmarks/march.py --s 1 --growth auto --tip-rings 2 --published-mesh --repeat 3 --out benchmarks/march-published-result.json
 	$(PYTHON) benchmarks/plot_march_profile.py "default mesh, fine zone to 3.5 R=benchmarks/march-published-before-result.json" \
 	  "the published table's mesh=benchmarks/march-published-result.json" \
 	  --out docs/figures/march-published-profile.png

@@ -4,7 +4,7 @@ core, with where the time goes.
     python benchmarks/march.py [--s 1] [--q 1.03] [--phi-max 90] [--linear-solver auto]
                                [--record-every 1] [--energy-check-every 4]
                                [--growth loading] [--r-fine 1.6 | --published-mesh]
-                               [--tip-rings 0] [--out FILE.json]
+                               [--tip-rings 0] [--repeat 0] [--out FILE.json]
 
 (--growth rolling --r-fine 3.5 --phi-max 150 is a march of the published
 table from s = 2 up, on the default mesh with its fine zone to 3.5 R;
@@ -15,8 +15,10 @@ does.)
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
 residual, and the top of a cProfile of the run; --out also stores a/R, d/R,
-G, Gamma per contact size.  Run it with
-OMP_NUM_THREADS=1 so the figures are one-core figures.
+G, Gamma per contact size.  --repeat N runs the march N times more without
+the profiler and reports their wall times and median (the profiler adds
+about a tenth, and a shared machine's speed moves by more between runs).
+Run it with OMP_NUM_THREADS=1 so the figures are one-core figures.
 """
 
 from __future__ import annotations
@@ -73,8 +75,12 @@ def main() -> None:
     ap.add_argument("--tip-rings", type=int, default=SolverOptions().tip_rings,
                     help="cell layers around the contact line exempt from the fold guard "
                          "(the published table's loading marches: 2)")
+    ap.add_argument("--repeat", type=int, default=0,
+                    help="runs without the profiler after the profiled one (their median)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
+    if args.repeat < 0:
+        ap.error("--repeat must be >= 0")
 
     if args.published_mesh:
         if args.r_fine is not None:
@@ -111,6 +117,14 @@ def main() -> None:
         # peak resident memory of this process (Linux reports KiB)
         "peak_memory_GB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20, 3),
     }
+    if args.repeat:
+        runs = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            run_march(args.s, args.phi_max, opts)
+            runs.append(round(time.perf_counter() - t0, 1))
+        report["wall_s_unprofiled"] = runs
+        report["wall_s_unprofiled_median"] = float(np.median(runs))
     for label, funcs in parts.items():
         n, t = stat_of(st, *funcs)
         report[label] = {"calls": n, "total_s": round(t, 2),

@@ -54,8 +54,9 @@ MAX_CARRIED_NODES = 2
 # of the state's own (about half the relative difference in delta; loading
 # marches at s = 0.1 and 1), which moves the Hermite estimate of the loading
 # work, the energy check's, by about 1e-5 of itself (its own error is
-# 1e-4 - 1e-3 at large contacts).  Two thirds to nine tenths of the bonds of
-# a loading march are carried.
+# 1e-4 - 1e-3 at large contacts).  Carried: 144 of the 166 bonds of the
+# loading march at s = 1, 46 at s = 0.1 (where most touches converge on the
+# factorisation they start with, so there is none to carry).
 CARRY_DELTA_RTOL = 1e-3
 
 
