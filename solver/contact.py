@@ -34,6 +34,25 @@ def polar_angle(offset: np.ndarray) -> float:
     return float(np.arctan2(offset[0], -offset[1]))
 
 
+def wedge_angle(points: np.ndarray, delta: float, first_free: int) -> float:
+    """The gel's wedge at the contact line, in degrees: the angle, measured
+    through the gel, between the sphere's surface behind the contact line
+    (the bonded side) and the free surface leaving it.  `points` (m, 2) are
+    deformed surface positions in order from the axis, the bonded ones
+    first; the contact line is the vertex points[first_free - 1], and the
+    free surface's direction there is the tangent of the quadratic edge
+    through it, the next (mid-side) node and the vertex after.  In the
+    liquid limit it is Young's angle, W/sigma = 1 + cos(theta): it closes as
+    W/sigma tends to 2 (complete wetting), where the states with a contact
+    line at a finite angle run out."""
+    rel = np.asarray(points, dtype=float) - sphere_centre(delta)
+    b = rel[first_free - 1]
+    t = 4.0 * (rel[first_free] - b) - (rel[first_free + 1] - b)   # d/ds of the P2 edge at b
+    n = b / np.hypot(*b)                      # the sphere's outward normal there
+    behind = np.array([n[1], -n[0]])          # along the sphere, towards the axis
+    return float(np.degrees(np.arctan2(t @ n, t @ behind)))
+
+
 class BondedSet:
     """Surface nodes bonded to the sphere and the reduction x <-> y."""
 

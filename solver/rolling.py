@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contact import BondedSet, polar_angle, sphere_centre
+from .contact import BondedSet, polar_angle, sphere_centre, wedge_angle
 from .equilibrium import (BorderedLU, ConvergenceError, LinearContext, State, solve_state,
                           tangent_at)
 from .gel import Gel
@@ -182,6 +182,22 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
     return state, work, its, n_fact
 
 
+def _wedge_note(sizes: list[ContactSize], bonded: int) -> str:
+    """Why a march may have ended: the gel's wedge at the contact line at the
+    last recorded size (`bonded` surface nodes on the sphere there), which
+    closes as W/sigma tends to 2 (contact.wedge_angle); '' before any size."""
+    if not sizes:
+        return ""
+    last = sizes[-1]
+    points = np.column_stack([last.profile_r, last.profile_z])
+    if points.shape[0] < bonded + 2:
+        return ""
+    theta = wedge_angle(points, last.d_raw, bonded)
+    return (f"; at the last contact size (phi = {np.degrees(last.phi):.1f} deg) the gel's wedge "
+            f"at the contact line was {theta:.0f} deg (it closes as W/sigma tends to 2, "
+            "where the states with a contact line end)")
+
+
 @dataclass
 class RollingStart:
     """Where a rolling march may start other than at the seed: an
@@ -256,7 +272,8 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
             state, w, its, n_fact = _roll(gel, bonds, group, state, ns, solve_kw)
             check_no_penetration(gel, state, nodes[k + group.size:])
         except ConvergenceError as err:
-            failure = f"contact step {k} (node at r = {gel.X[0, group[-1]]:.4g} R): {err}"
+            failure = (f"contact step {k} (node at r = {gel.X[0, group[-1]]:.4g} R): {err}"
+                       + _wedge_note(sizes, k))
             break
         work += w
         phi = polar_angle(bonds.offsets[-1])
@@ -269,7 +286,8 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
                 check_size(sizes[-1].phi if sizes else None, phi, gamma, work)
             except Inadmissible as err:
                 failure = (f"contact step {k - group.size} "
-                           f"(node at r = {gel.X[0, group[-1]]:.4g} R): {err}")
+                           f"(node at r = {gel.X[0, group[-1]]:.4g} R): {err}"
+                           + _wedge_note(sizes, k - group.size))
                 break
         pr = gel.positions(state.x, profile_nodes)
         sizes.append(ContactSize(

@@ -79,3 +79,39 @@ def test_a_sweep_takes_contact_angles_past_the_equator():
     assert "phi_max" not in spec.as_dict()
     # the published marches go on as far as their states stay admissible
     assert sweep_grid.preset("published").phi_max == PHI_MAX_CEILING_DEG
+
+
+@pytest.mark.parametrize("phi_deg, theta_deg", [(60.0, 120.0), (120.0, 35.0), (160.0, 4.0)])
+def test_the_wedge_angle_of_a_straight_free_surface(phi_deg, theta_deg):
+    """contact.wedge_angle against geometry: a free surface leaving the
+    contact line straight at theta from the sphere's bonded side."""
+    from contactst.solver.contact import sphere_centre, wedge_angle
+    delta = 0.7
+    phi, theta = np.radians(phi_deg), np.radians(theta_deg)
+    n = np.array([np.sin(phi), -np.cos(phi)])          # outward normal at the contact line
+    behind = np.array([n[1], -n[0]])
+    line = sphere_centre(delta) + n
+    direction = np.cos(theta) * behind + np.sin(theta) * n
+    bonded = sphere_centre(delta) + np.array([[np.sin(p), -np.cos(p)] for p in (0.0, phi / 2)])
+    free = line + np.outer([0.05, 0.1, 0.15], direction)
+    points = np.vstack([bonded, line, free])
+    assert wedge_angle(points, delta, first_free=3) == pytest.approx(theta_deg, abs=1e-9)
+
+
+def test_the_wedge_at_large_s_is_youngs_angle():
+    """The shipped table's march at s = 100: the gel's wedge at the contact
+    line is Young's angle of the liquid limit, arccos(W/sigma - 1), within
+    1.5 deg wherever that exists (W/sigma from 0.2 to 1.95)."""
+    from contactst._query.table import shipped_table
+    from contactst.solver.contact import sphere_centre, wedge_angle
+    with h5py.File(shipped_table()) as f:
+        g = f["marches/015_s=100"]
+        ws, delta = g["W_over_sigma"][:], g["d_raw"][:]
+        rows = np.nonzero((ws >= 0.2) & (ws <= 1.95))[0]
+        assert rows.size >= 20
+        for i in rows:
+            r, z = g["profiles_r"][i], g["profiles_z"][i]
+            points = np.column_stack([r[np.isfinite(r)], z[np.isfinite(r)]])
+            gap = np.hypot(*(points - sphere_centre(delta[i])).T) - 1.0
+            theta = wedge_angle(points, delta[i], int(np.argmax(gap > 1e-7)))
+            assert abs(theta - np.degrees(np.arccos(ws[i] - 1.0))) < 1.5, (i, theta, ws[i])

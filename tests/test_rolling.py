@@ -110,3 +110,17 @@ def test_roll_angle_lands_ahead_of_the_contact_line_past_the_equator():
             landed = b + np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
             assert abs(np.hypot(*landed) - 1) < 1e-12
             assert polar_angle(landed) > phi
+
+
+def test_a_rolling_march_says_how_wide_the_wedge_was_where_it_stopped():
+    """The stop message gives the gel's wedge at the contact line at the last
+    size (contact.wedge_angle), which tells a wedge closing as W/sigma -> 2
+    from a fold while it is still open (here, on a coarse mesh, open)."""
+    import re
+    r = run_march(10.0, 170.0, SolverOptions(growth="rolling", **COARSE))
+    assert r.failure
+    found = re.search(r"phi = ([\d.]+) deg\) the gel's wedge at the contact line was (-?\d+) deg",
+                      r.failure)
+    assert found, r.failure
+    assert float(found.group(1)) == pytest.approx(np.degrees(r.phi[-1]), abs=0.05)
+    assert 0 < float(found.group(2)) < 90
