@@ -4,8 +4,10 @@
 
 For every march of the table: how far it reached (a/R, phi, W/sigma at its
 last size, why it stopped, how many sizes needed the contact line's cells
-exempt from the fold guard) and how far the query reads it (the rows of
-query.table.read_marches).  Then the query against the held-out marches
+exempt from the fold guard, the largest energy balance |Gamma_work/Gamma - 1|
+over its checked sizes, and whether the fits behind G and d get noisier
+where the march first accepts a state by that balance) and how far the
+query reads it (the rows of query.table.read_marches).  Then the query against the held-out marches
 (the table's /holdout group: s between the table's, on a mesh shifted by
 half a ring), off the growth seam and across it (a held-out s between a
 loading and a rolling march; also with the table read as one spline
@@ -51,7 +53,10 @@ def march_reach(table: Path) -> dict:
                 else ABOVE
             mine = (rows.s == s) & (rows.branch == side)
             tip = g["tip_states"][()] if "tip_states" in g else np.zeros(phi.size, int)
-            balance = np.abs(g["Gamma_work"][()] / g["Gamma"][()] - 1)[tip > 0]
+            every = np.abs(g["Gamma_work"][()] / g["Gamma"][()] - 1)
+            balance = every[tip > 0]
+            # past the seed, where the seed's own energy stands in for its work
+            past_seed = g["a_over_R"][()] > 3 * json.loads(g.attrs["solver_options"])["a_seed"]
             out[f"{key}{s:g}"] = {
                 "label": f"{group}/{label}", "status": str(g.attrs["status"]),
                 "stop": str(g.attrs["failure"]),
@@ -59,12 +64,31 @@ def march_reach(table: Path) -> dict:
                 "tip_sizes_checked": int(np.isfinite(balance).sum()),
                 "tip_energy_max": float(np.nanmax(balance)) if np.isfinite(balance).any()
                 else None,
+                "energy_max": float(np.nanmax(every[past_seed])),
+                "continuity": switch_continuity(g, tip),
                 "a_over_R": float(g["a_over_R"][()].max()), "phi_deg": float(phi[-1]),
                 "W_over_sigma": float(g["W_over_sigma"][-1]),
                 "query_rows": int(mine.sum()),
                 "query_a_over_R": float(rows.a_over_R[mine].max()),
                 "query_phi_deg": float(rows.phi_deg[mine].max())}
     return out
+
+
+def switch_continuity(g, tip: np.ndarray, n: int = 7) -> dict | None:
+    """Where a march first accepts a state by the energy balance instead of
+    the fold guard (tip_states > 0), with at least n sizes on either side:
+    the largest noise of the local fits behind G and d (G_noise, d_noise:
+    the fit's residual, relative) over the n sizes before and the n from
+    it.  A step in Gamma or d at the switch would show as a jump in both."""
+    first = int(np.argmax(tip > 0)) if np.any(tip > 0) else None
+    if first is None or first < n or first + n > tip.size:
+        return None
+    G, d = g["G_noise"][()], g["d_noise"][()]
+    return {"first_phi_deg": float(np.degrees(g["phi"][first])),
+            "G_noise_before": float(np.nanmax(G[first - n:first])),
+            "G_noise_after": float(np.nanmax(G[first:first + n])),
+            "d_noise_before": float(np.nanmax(d[first - n:first])),
+            "d_noise_after": float(np.nanmax(d[first:first + n]))}
 
 
 def one_spline(table: Path) -> Interpolant:
@@ -156,6 +180,7 @@ def main() -> None:
            "tip_sizes": sum(r["tip_sizes"] for r in reach.values()),
            "tip_sizes_checked": sum(r["tip_sizes_checked"] for r in reach.values()),
            "tip_energy_max": max(checked) if checked else None,
+           "energy_max": max(r["energy_max"] for r in reach.values()),
            "held_out": held_out(table), "held_out_one_spline": held_out(table, one_spline(table)),
            "equator_fit": equator_fit(table), "bead": bead(table)}
     args.out.write_text(json.dumps(res, indent=1) + "\n")
