@@ -98,7 +98,7 @@ def main() -> None:
               "quadrature_points_per_cell": int(bulk.dV.shape[1]), "repeat": args.repeat,
               "linear_solver": linear.solver.backend, "median_ms": ms,
               "dense_over_structured": dense / structured,
-              # a whole tangent: element matrices, packing, surface term, assembly
+              # a whole tangent: element matrices in pattern order, surface term, assembly
               "tangent_ms": {"structured": structured + rest, "dense": dense + rest}}
     print(json.dumps(report, indent=2))
     if args.out:
