@@ -319,16 +319,20 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # about 100 deg), with the two layers of cells at the contact line exempt
 # from the fold guard.  Even so a recorded contact size moves the contact
 # line by about 5 deg there (on rings of 1.03, 11-16 deg, and the query
-# between such rows was 1.5% off in a at 149 deg).  From s = 10 up, where
-# a finer band (1.0075) moves W/(mu R) and d/R by less than 0.3% as far as
-# both reach (research/past_equator/band_table.py); s = 5 would gain too,
-# but then the held-out s = 4 would lie between marches on two meshes.
+# between such rows was 1.5% off in a at 149 deg).  For every rolling
+# march (from s = 2 up): on it they go on until the gel's wedge at the
+# contact line closes, the end of the states with a contact line (121 deg
+# at s = 2, 132 at s = 5, 140 at s = 10; research/past_equator/wedge.py),
+# where without it those below s = 10 stopped on a folded cell with the
+# wedge still 36-48 deg open; a finer band (1.0075) moves W/(mu R) and d/R
+# by less than 0.3% as far as both reach (band_table.py; results
+# band-low-s.json for s = 2-5, band-table.json above).
 # The query reads the band's marches across s in the coordinates of
 # query/interpolant.py (in (u, v) itself a march at s = 35 was 2.5% off in
 # d from the others without s = 30; research/s_interp/).
 BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7}
 BAND_TIP_RINGS = 2
-PUBLISHED_BAND_FROM_S = 10.0
+PUBLISHED_BAND_FROM_S = AUTO_ROLLING_FROM_S
 
 
 def band_record() -> dict:
@@ -391,8 +395,8 @@ def preset(name: str) -> SweepSpec:
                 the equator), to a contact-line angle of up to 170 deg
                 with growth 'auto' (the paper's loading below s = 2, which
                 stops a size or two past the equator; rolling from s = 2
-                up, which goes on past it, from s = 10 up on the band of
-                finer rings, BAND) and the fine zone out to 3.5 R, with fewer
+                up, which goes on past it on the band of finer rings,
+                BAND) and the fine zone out to 3.5 R, with fewer
                 unknowns where the field is smooth (PUBLISHED_MESH:
                 past the equator the contact line's reference radius
                 reaches about 1.8 R),

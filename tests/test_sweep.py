@@ -513,7 +513,7 @@ def test_the_band_is_for_the_rolling_marches_from_its_s_up():
     held = spec.solver_for("holdout", 70.0)
     assert held.mesh.q_outer == BAND["q_outer"]
     assert held.mesh.r_inner == pytest.approx(spec.solver.mesh.r_inner * spec.solver.mesh.q ** 0.5)
-    for role, s in (("marches", 5.0), ("holdout", 4.0), ("marches", 1.0), ("seam", 2.0)):
+    for role, s in (("marches", 1.5), ("holdout", 1.75), ("marches", 1.0), ("seam", 2.0)):
         off = spec.solver_for(role, s)
         assert off.mesh.q_outer is None and off.growth in ("auto", "loading")
     assert SweepSpec.from_json(spec.to_json()) == spec

@@ -2,7 +2,7 @@
 it takes them, and how much its cell size moves W and d there.
 
     python research/past_equator/band_table.py [--s 5 10 20 50 100] [--jobs 2]
-        [--out research/past_equator/results/band-table.json]
+        [--up-to 130 140 150] [--out research/past_equator/results/band-table.json]
 
 Each s is marched by rolling on the published mesh (sweep/grid.py
 PUBLISHED_MESH) with the published table's band (sweep/grid.py BAND: the
@@ -12,7 +12,7 @@ line lies past about 100 deg) and, as the check, with a finer band
 layers exempt from the fold guard, up to phi = 170 deg.  Reported: each
 march's reach and why it stopped, and between the two bands the largest
 relative difference of W/(mu R) and d/R at the contact-line angles both
-reach, up to 130, 140 and 150 deg (monotone interpolation in phi).
+reach, up to 130, 140 and 150 deg (--up-to; monotone interpolation in phi).
 research/README.md says what a table on it gave the query.
 """
 
@@ -58,25 +58,28 @@ def format_differences(diff: dict) -> str:
                      for k, v in diff.items())
 
 
-def differences(a: dict, b: dict) -> dict:
-    """largest_difference up to each of PHI_UP_TO that both marches reach."""
+def differences(a: dict, b: dict, up_to=PHI_UP_TO) -> dict:
+    """largest_difference up to each of up_to that both marches reach."""
     top = min(a["phi_deg"][-1], b["phi_deg"][-1])
-    return {f"{up:g}": largest_difference(a, b, up) for up in PHI_UP_TO if up <= top}
+    return {f"{up:g}": largest_difference(a, b, up) for up in up_to if up <= top}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--s", type=float, nargs="+", default=[5.0, 10.0, 20.0, 50.0, 100.0])
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--up-to", type=float, nargs="+", default=list(PHI_UP_TO),
+                    help="contact-line angles (deg) up to which the two bands are compared")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "band-table.json"))
     args = ap.parse_args()
     runs = Parallel(n_jobs=args.jobs)(delayed(march)(s, q) for s in args.s
                                       for q in (BAND["q_outer"], CHECK_Q_OUTER))
-    out = {"band": BAND, "check_q_outer": CHECK_Q_OUTER, "tip_rings": BAND_TIP_RINGS, "s": {}}
+    out = {"band": BAND, "check_q_outer": CHECK_Q_OUTER, "tip_rings": BAND_TIP_RINGS,
+           "up_to_deg": args.up_to, "s": {}}
     for s in args.s:
         band, check = (next(r for r in runs if r["s"] == s and r["q_outer"] == q)
                        for q in (BAND["q_outer"], CHECK_Q_OUTER))
-        diff = differences(band, check)
+        diff = differences(band, check, args.up_to)
         out["s"][f"{s:g}"] = {"reach_deg": band["reach_deg"], "failure": band["failure"],
                               "check_reach_deg": check["reach_deg"], "n_dofs": band["n_dofs"],
                               "band_vs_finer_band": diff, "marches": [band, check]}
