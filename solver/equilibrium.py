@@ -243,8 +243,9 @@ class BorderedLU:
         bonds = self.bonds
         new = bonds.nodes[self.n_bonded:]
         if (linear is None or not linear.solver.fast or not self.fresh
-                or not isinstance(self.lu, _Embedded) or not 0 < new.size <= MAX_CARRIED_NODES):
-            return None
+                or not isinstance(self.lu, _Embedded) or not 0 < new.size <= MAX_CARRIED_NODES
+                or not hasattr(self.lu.fact, "A") or not hasattr(self.lu.fact.A, "rows")):
+            return None  # (a matrix PARDISO gave up on is SuperLU's, held whole)
         pattern = linear._pattern
         g = pattern.g
         r, z = g[new], g[new + pattern.n_nodes]
