@@ -81,21 +81,34 @@ def test_a_sweep_takes_contact_angles_past_the_equator():
     assert sweep_grid.preset("published").phi_max == PHI_MAX_CEILING_DEG
 
 
-@pytest.mark.parametrize("phi_deg, theta_deg", [(60.0, 120.0), (120.0, 35.0), (160.0, 4.0)])
-def test_the_wedge_angle_of_a_straight_free_surface(phi_deg, theta_deg):
+@pytest.mark.parametrize("phi_deg, theta_deg, curvature",
+                         [(60.0, 120.0, 0.0), (120.0, 35.0, 2.0), (160.0, 4.0, -1.5)])
+def test_the_wedge_angle_of_a_curved_free_surface(phi_deg, theta_deg, curvature):
     """contact.wedge_angle against geometry: a free surface leaving the
-    contact line straight at theta from the sphere's bonded side."""
+    contact line on a circular arc whose tangent there makes theta with the
+    sphere's bonded side, measured through the gel.  The bonded side's
+    direction is taken from a bonded point just behind the line on the
+    sphere, and the three free nodes sit on the arc as a P2 edge's nodes do
+    (mid-side, vertex, mid-side), so a wrong tangent or sign shows."""
     from contactst.solver.contact import sphere_centre, wedge_angle
-    delta = 0.7
-    phi, theta = np.radians(phi_deg), np.radians(theta_deg)
-    n = np.array([np.sin(phi), -np.cos(phi)])          # outward normal at the contact line
-    behind = np.array([n[1], -n[0]])
-    line = sphere_centre(delta) + n
-    direction = np.cos(theta) * behind + np.sin(theta) * n
-    bonded = sphere_centre(delta) + np.array([[np.sin(p), -np.cos(p)] for p in (0.0, phi / 2)])
-    free = line + np.outer([0.05, 0.1, 0.15], direction)
-    points = np.vstack([bonded, line, free])
-    assert wedge_angle(points, delta, first_free=3) == pytest.approx(theta_deg, abs=1e-9)
+    delta, h = 0.7, 0.04
+    centre = sphere_centre(delta)
+    on_sphere = lambda p: centre + np.array([np.sin(p), -np.cos(p)])
+    phi = np.radians(phi_deg)
+    line = on_sphere(phi)
+    behind = on_sphere(phi - 1e-6) - line
+    behind /= np.hypot(*behind)
+    outward = (line - centre) / np.hypot(*(line - centre))
+    theta = np.radians(theta_deg)
+    d0 = np.cos(theta) * behind + np.sin(theta) * outward   # the arc's tangent at the line
+    n0 = np.array([-d0[1], d0[0]])
+    if curvature:
+        arc = [line + d0 * np.sin(curvature * t) / curvature
+               + n0 * (1 - np.cos(curvature * t)) / curvature for t in (h, 2 * h, 3 * h)]
+    else:
+        arc = [line + d0 * t for t in (h, 2 * h, 3 * h)]
+    points = np.vstack([on_sphere(0.0), on_sphere(phi / 2), line, arc])
+    assert wedge_angle(points, delta, first_free=3) == pytest.approx(theta_deg, abs=0.2)
 
 
 def test_the_wedge_at_large_s_is_youngs_angle():

@@ -123,4 +123,12 @@ def test_a_rolling_march_says_how_wide_the_wedge_was_where_it_stopped():
                       r.failure)
     assert found, r.failure
     assert float(found.group(1)) == pytest.approx(np.degrees(r.phi[-1]), abs=0.05)
-    assert 0 < float(found.group(2)) < 90
+    # the angle of the last size, from its stored profile (the first free
+    # node found by its gap, not by the march's own count)
+    from contactst.solver.contact import sphere_centre, wedge_angle
+    points = np.column_stack([r.profiles_r[-1], r.profiles_z[-1]])
+    points = points[np.isfinite(points[:, 0])]
+    gap = np.hypot(*(points - sphere_centre(r.d_raw[-1])).T) - 1.0
+    theta = wedge_angle(points, r.d_raw[-1], int(np.argmax(gap > 1e-7)))
+    assert int(found.group(2)) == round(theta)
+    assert 0 < theta < 90
