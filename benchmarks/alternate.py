@@ -16,7 +16,9 @@ package lays them out); the march is the published table's for that s and
 role (sweep/grid.py: SweepSpec.solver_for).  Reports every run's wall
 time, the ratio per round and its median, and the factorisations and Newton
 iterations of each code (deterministic), and checks that the two give the
-same contact sizes (d/R and G to 1e-8).
+same contact sizes (d/R and G to 1e-8; exit status 1 if not, the file
+still written).  The "after" side is this checkout as it is: its commit
+and whether its tree had changes are recorded.
 """
 
 from __future__ import annotations
@@ -90,8 +92,11 @@ def main() -> None:
     args = ap.parse_args()
     if args.repeat < 1:
         ap.error("--repeat must be at least 1")
-    rev = subprocess.run(["git", "rev-parse", args.before], cwd=ROOT, capture_output=True,
-                         text=True, check=True).stdout.strip()
+    def git(*cmd):
+        return subprocess.run(["git", *cmd], cwd=ROOT, capture_output=True, text=True,
+                              check=True).stdout.strip()
+    rev = git("rev-parse", args.before)
+    head, dirty = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", "--untracked-files=no"))
     with tempfile.TemporaryDirectory() as tmp:
         tree = Path(tmp) / "tree"
         subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev], cwd=ROOT,
@@ -116,7 +121,7 @@ def main() -> None:
             for k in ("d", "G")}
     med = {w: float(np.median([r["wall_s"] for r in runs[w]])) for w in runs}
     ratios = [a_["wall_s"] / b_["wall_s"] for a_, b_ in zip(runs["after"], runs["before"])]
-    report = {"before": rev, "s": args.s, "phi_max_deg": args.phi_max, "role": args.role,
+    report = {"before": rev, "after": head, "after_tree_changed": dirty, "s": args.s, "phi_max_deg": args.phi_max, "role": args.role,
               "repeat": args.repeat,
               "wall_s": {w: [round(r["wall_s"], 2) for r in runs[w]] for w in runs},
               "median_wall_s": med, "after_over_before_per_round": [round(q, 3) for q in ratios],
@@ -126,12 +131,12 @@ def main() -> None:
               "contact_sizes": {"before": b["sizes"], "after": a["sizes"]},
               "largest_relative_difference": same}
     print(json.dumps(report, indent=2))
-    if max(same.values()) > 1e-8 or b["sizes"] != a["sizes"]:
-        print("the two codes give different contact sizes", file=sys.stderr)
     if args.out:
         with open(args.out, "w") as fh:
             json.dump(report, fh, indent=2)
             fh.write("\n")
+    if max(same.values()) > 1e-8 or b["sizes"] != a["sizes"]:
+        sys.exit("the two codes give different contact sizes")
 
 
 if __name__ == "__main__":

@@ -82,7 +82,11 @@ def main() -> None:
         for path in files.values():
             with h5py.File(path, "r") as f:
                 np.testing.assert_allclose(f["triads/depth"][()], ref, rtol=1e-9)
-        per_march = march_times(first)
+        # each march's time from the run of median wall time (with the first
+        # --jobs): a run the machine slowed would overstate every march
+        n0 = args.jobs[0]
+        median_rep = sorted(range(args.repeat), key=lambda k: runs[n0][k])[(args.repeat - 1) // 2]
+        per_march = march_times(files[(n0, median_rep)])
         counts = march_count(first)
     base = walls[args.jobs[0]]
     result = {"preset": args.preset, "cores": os.cpu_count(), "host": platform.node(),
@@ -92,8 +96,9 @@ def main() -> None:
               "wall_s": {str(n): round(w, 1) for n, w in walls.items()},
               "wall_s_runs": {str(n): [round(w, 1) for w in ws] for n, ws in runs.items()},
               "speedup": {str(n): round(base / w, 2) for n, w in walls.items()},
-              # each march's own wall time, from the first run with the first --jobs
-              "march_wall_s": per_march, "march_wall_s_jobs": args.jobs[0]}
+              # each march's own wall time, from the median run with the first --jobs
+              "march_wall_s": per_march, "march_wall_s_jobs": args.jobs[0],
+              "march_wall_s_run": median_rep + 1}
     print(json.dumps(result, indent=1))
     if args.out:
         Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
