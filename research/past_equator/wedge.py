@@ -1,4 +1,4 @@
-"""The gel's wedge at the contact line where the shipped table's rolling marches end.
+"""The gel's wedge at the contact line where the shipped table's marches end.
 
     python research/past_equator/wedge.py [--out research/past_equator/results/wedge.json]
 
@@ -7,8 +7,9 @@ In the liquid limit the contact line sits at Young's angle, W/sigma =
 sphere measured through the gel; as W/sigma -> 2 the gel's wedge closes
 (theta -> 0) and no state with a contact line at a finite angle is left
 (complete wetting).  This reads, from the surface profiles the table
-stores, theta at every recorded size of the rolling marches (s >= 2,
-marches and held-out ones): the angle between the sphere's surface behind
+stores, theta at every recorded size of every march (marches, held-out
+ones and the seam's; a loading march's sizes are its unloaded states, their
+contact lines on vertices as a rolling march's are): the angle between the sphere's surface behind
 the contact line (the bonded side) and the tangent of the first free P2
 edge there (contactst.solver.contact.wedge_angle, as a rolling march's
 stop message gives it).  Per march: theta at the last five sizes, W/sigma
@@ -85,17 +86,15 @@ def main() -> None:
     args = ap.parse_args()
     out = {"table": "data/contactst-table.h5", "s": {}}
     with h5py.File(TABLE, "r") as f:
-        for group in ("marches", "holdout"):
+        for group in ("marches", "holdout", "seam"):
             for name, g in f[group].items():
-                if g.attrs["s"] < 2:
-                    continue  # loading marches: they stop on folds a size past the equator
                 m = march_summary(g)
                 m["group"] = group
-                out["s"][f"{m['s']:g}"] = m
+                out["s"][f"{m['s']:g}" + (" seam" if group == "seam" else "")] = m
                 print(f"s = {m['s']:6g} ({group:7s}): reach {m['reach_deg']:5.1f} deg, "
                       f"W/sigma {m['rows'][-1]['W_over_sigma']:.3f}, theta there "
                       f"{m['theta_at_reach_deg']} deg, closes at {m['closes_at_phi_deg']} deg")
-    out["s"] = dict(sorted(out["s"].items(), key=lambda kv: float(kv[0])))
+    out["s"] = dict(sorted(out["s"].items(), key=lambda kv: float(kv[0].split()[0])))
     Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
 
 
