@@ -32,7 +32,8 @@ from .gel import Gel
 from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
 from .records import ContactSize, MarchResult, assemble
-from .steps import check_no_penetration, march_options, seed_state, seeded_contact, simpson
+from .steps import (check_no_penetration, march_options, seed_state, seeded_contact, simpson,
+                    wedge_note)
 
 
 @dataclass
@@ -74,6 +75,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
     phi_max = np.radians(phi_max_deg)
     carry_its = carry_fact = 0  # work of the unrecorded steps, booked on the next record
     vertices_bonded = 0
+    bonded_at_last = 0  # surface nodes on the sphere at the last recorded size
     tension_reach = options.tension_samples
     while k < nodes.size:
         node = nodes[k]
@@ -146,7 +148,8 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             if options.tip_rings:
                 check_size(sizes[-1].phi if sizes else None, phi, gamma, w_load + w_unload)
         except (ConvergenceError, Inadmissible) as err:
-            failure = f"contact step {k} (node at r = {gel.X[0, node]:.4g} R): {err}"
+            failure = (f"contact step {k} (node at r = {gel.X[0, node]:.4g} R): {err}"
+                       + wedge_note(sizes, bonded_at_last))
             break
         pr = gel.positions(unloaded.x, profile_nodes)
         sizes.append(ContactSize(
@@ -156,6 +159,7 @@ def run_loading_march(s: float, phi_max_deg: float, options: SolverOptions,
             tension_delta=t_delta, tension_P=t_P, profile_r=pr[:, 0], profile_z=pr[:, 1],
             newton_iterations=its, factorizations=n_fact,
             tip_states=guard.tip_states - tip_seen))
+        bonded_at_last = k + 1
         tip_seen = guard.tip_states
         prev = here
         if on_size is not None:

@@ -51,14 +51,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contact import BondedSet, polar_angle, sphere_centre, wedge_angle
+from .contact import BondedSet, polar_angle, sphere_centre
 from .equilibrium import (BorderedLU, ConvergenceError, LinearContext, State, solve_state,
                           tangent_at)
 from .gel import Gel
 from .guard import Guard, Inadmissible, check_size
 from .options import SolverOptions
 from .records import ContactSize, MarchResult, assemble
-from .steps import check_no_penetration, march_options, seed_state, seeded_contact, simpson
+from .steps import (check_no_penetration, march_options, seed_state, seeded_contact, simpson,
+                    wedge_note)
 
 
 # The states inside a roll give the rolling work's integrand and the next
@@ -186,22 +187,6 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
     return state, work, its, n_fact
 
 
-def _wedge_note(sizes: list[ContactSize], bonded: int) -> str:
-    """Why a march may have ended: the gel's wedge at the contact line at the
-    last recorded size (`bonded` surface nodes on the sphere there), which
-    closes as W/sigma tends to 2 (contact.wedge_angle); '' before any size."""
-    if not sizes:
-        return ""
-    last = sizes[-1]
-    points = np.column_stack([last.profile_r, last.profile_z])
-    if points.shape[0] < bonded + 2:
-        return ""
-    theta = wedge_angle(points, last.d_raw, bonded)
-    return (f"; at the last contact size (phi = {np.degrees(last.phi):.1f} deg) the gel's wedge "
-            f"at the contact line was {theta:.0f} deg (it closes as W/sigma tends to 2, "
-            "where the states with a contact line end)")
-
-
 @dataclass
 class RollingStart:
     """Where a rolling march may start other than at the seed: an
@@ -277,7 +262,7 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
             check_no_penetration(gel, state, nodes[k + group.size:])
         except ConvergenceError as err:
             failure = (f"contact step {k} (node at r = {gel.X[0, group[-1]]:.4g} R): {err}"
-                       + _wedge_note(sizes, k))
+                       + wedge_note(sizes, k))
             break
         work += w
         phi = polar_angle(bonds.offsets[-1])
@@ -291,7 +276,7 @@ def run_rolling_march(s: float, phi_max_deg: float, options: SolverOptions,
             except Inadmissible as err:
                 failure = (f"contact step {k - group.size} "
                            f"(node at r = {gel.X[0, group[-1]]:.4g} R): {err}"
-                           + _wedge_note(sizes, k - group.size))
+                           + wedge_note(sizes, k - group.size))
                 break
         pr = gel.positions(state.x, profile_nodes)
         sizes.append(ContactSize(

@@ -1,11 +1,12 @@
 """Steps both growth procedures take: the seeded contact, the first
-equilibrium, Simpson's rule and the penetration check."""
+equilibrium, Simpson's rule, the penetration check and the wedge at the
+contact line where a march stops."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .contact import BondedSet, sphere_centre
+from .contact import BondedSet, sphere_centre, wedge_angle
 from .equilibrium import ConvergenceError, State, solve_state
 from .gel import Gel
 
@@ -69,3 +70,20 @@ def check_no_penetration(gel: Gel, state: State, free_nodes: np.ndarray) -> None
 def march_options(gel: Gel, options_dict: dict) -> dict:
     """What a result records of its options: the options and the domain radius."""
     return options_dict | {"domain_radius": gel.domain_radius}
+
+
+def wedge_note(sizes: list, bonded: int) -> str:
+    """Why a march may have ended, for its stop message: the gel's wedge at
+    the contact line at the last recorded size (a records.ContactSize,
+    `bonded` surface nodes on the sphere there; contact.wedge_angle).  At
+    0 no state with a contact line is left; '' before any size."""
+    if not sizes:
+        return ""
+    last = sizes[-1]
+    points = np.column_stack([last.profile_r, last.profile_z])
+    if points.shape[0] < bonded + 2:
+        return ""
+    theta = wedge_angle(points, last.d_raw, bonded)
+    return (f"; at the last contact size (phi = {np.degrees(last.phi):.1f} deg) the gel's wedge "
+            f"at the contact line was {theta:.0f} deg (at 0 the states with a contact line end; "
+            "in the liquid limit it closes as W/sigma tends to 2)")

@@ -112,12 +112,13 @@ def test_roll_angle_lands_ahead_of_the_contact_line_past_the_equator():
             assert polar_angle(landed) > phi
 
 
-def test_a_rolling_march_says_how_wide_the_wedge_was_where_it_stopped():
+@pytest.mark.parametrize("growth, s, phi_max", [("rolling", 10.0, 170.0), ("loading", 1.0, 100.0)])
+def test_a_march_says_how_wide_the_wedge_was_where_it_stopped(growth, s, phi_max):
     """The stop message gives the gel's wedge at the contact line at the last
-    size (contact.wedge_angle), which tells a wedge closing as W/sigma -> 2
-    from a fold while it is still open (here, on a coarse mesh, open)."""
+    size (contact.wedge_angle), which tells a wedge that has closed from a
+    fold while it is still open (here, on a coarse mesh, open)."""
     import re
-    r = run_march(10.0, 170.0, SolverOptions(growth="rolling", **COARSE))
+    r = run_march(s, phi_max, SolverOptions(growth=growth, **COARSE))
     assert r.failure
     found = re.search(r"phi = ([\d.]+) deg\) the gel's wedge at the contact line was (-?\d+) deg",
                       r.failure)
