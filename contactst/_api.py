@@ -136,16 +136,8 @@ def sweep_spec(preset: str = "quick", *, s: Iterable[float] | None = None,
         q=mesh_ratio, holdout_s=None if holdout_s is None else tuple(float(v) for v in holdout_s),
         phi_max=phi_max_deg, growth=growth,
         thickness_values=None if thickness is None else tuple(float(v) for v in thickness),
-        poisson_values=None if poisson is None else tuple(float(v) for v in poisson))
-    if tension_samples is not None or tip_rings is not None:
-        # the user's own for every march: the preset's band (rolling, its
-        # own exempt layers) does not carry over
-        spec = replace(spec, band_from_s=None)
-    if tension_samples is not None:
-        # the fixed-contact curves for equilibria under load (solver/under_load.py)
-        spec = replace(spec, solver=replace(spec.solver, tension_samples=int(tension_samples)))
-    if tip_rings is not None:
-        spec = replace(spec, solver=replace(spec.solver, tip_rings=operator.index(tip_rings)))
+        poisson_values=None if poisson is None else tuple(float(v) for v in poisson),
+        tension_samples=tension_samples, tip_rings=tip_rings)
     return spec
 
 

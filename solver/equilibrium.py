@@ -117,8 +117,8 @@ class _MarchPattern:
         self.upper_indices = self.indices[up]
         self.upper_indptr = np.searchsorted(row_of[up], np.arange(n + 1)).astype(np.int32)
         self.dummy = self.nnz                              # the bin of dropped entries
-        self.slot_own = np.full(rows.size, self.dummy, dtype=np.int64)
-        self.slot_own[both] = np.searchsorted(keys, gr[both] * n + gc[both])
+        slot_own = np.full(rows.size, self.dummy, dtype=np.int64)
+        slot_own[both] = np.searchsorted(keys, gr[both] * n + gc[both])
         self.diag_slot = np.searchsorted(keys, diag * n + diag)
         # the entries that change with the bonded set
         self.S = S = np.nonzero(both & (surf[rows] | surf[cols]))[0]
@@ -127,7 +127,7 @@ class _MarchPattern:
         # were bonded: for_bonds recomputes only the entries in S.
         self.up = np.full(self.nnz + 1, -1, dtype=np.int64)
         self.up[up] = np.arange(up.size)
-        self.slot_up_own = self.up[self.slot_own]
+        self.slot_up_own = self.up[slot_own]
         self._rS, self._cS = rows[S], cols[S]
         self._gS = (g[self._rS], g[self._cS])
 

@@ -172,8 +172,7 @@ def _roll(gel: Gel, bonds: BondedSet, nodes: np.ndarray, state: State, samples: 
                 if halvings > max_halvings:
                     raise
                 if not lu.fresh:  # a carried factorisation whose solves fail: a new one
-                    lu = BorderedLU(gel, bonds, state.x, solve_kw.get("linear"))
-                    lu.delta = state.delta
+                    lu = tangent_at(gel, bonds, state, solve_kw.get("linear"))
                     n_fact += 1
                 sub.append(0.5 * (t_now + t_try))
                 continue

@@ -18,6 +18,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import operator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -466,12 +467,13 @@ def parse_s_values(items: list[str]) -> tuple[float, ...]:
 
 def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
                    holdout_s=None, phi_max=None, growth=None, thickness_values=None,
-                   poisson_values=None) -> SweepSpec:
+                   poisson_values=None, tension_samples=None, tip_rings=None) -> SweepSpec:
     """The spec with the command line's explicit choices put in (explicit
     thickness or Poisson values are the user's own dimension: the preset's
-    held-out values of it do not carry over; an explicit ring ratio or
-    growth other than the preset's is the user's for every march: the
-    preset's band for its rolling marches does not carry over)."""
+    held-out values of it do not carry over; an explicit ring ratio, growth
+    other than the preset's, tension samples or tip rings are the user's
+    for every march: the preset's band for its rolling marches, with its
+    own exempt layers, does not carry over)."""
     if thickness_values is not None:
         spec = replace(spec, thickness_values=tuple(thickness_values), holdout_thickness=())
     if poisson_values is not None:
@@ -487,10 +489,16 @@ def with_overrides(spec: SweepSpec, *, s_values=None, a_max=None, q=None,
         # over to a sweep grown by rolling
         solver = replace(solver, growth=growth,
                          tip_rings=0 if growth == "rolling" else solver.tip_rings)
+    if tension_samples is not None:
+        # the fixed-contact curves for equilibria under load (solver/under_load.py)
+        solver = replace(solver, tension_samples=int(tension_samples))
+    if tip_rings is not None:
+        solver = replace(solver, tip_rings=operator.index(tip_rings))
     # An explicit s grid is the user's own sweep: the preset's held-out
     # marches (chosen between the preset's s values) do not carry over.
     keep_held = holdout_s is not None or s_values is None
-    if q is not None or (growth is not None and growth != spec.solver.growth):
+    if (q is not None or (growth is not None and growth != spec.solver.growth)
+            or tension_samples is not None or tip_rings is not None):
         spec = replace(spec, band_from_s=None)
     return replace(spec, s_values=spec.s_values if s_values is None else s_values,
                    a_max=spec.a_max if a_max is None else a_max, solver=solver,
