@@ -6,14 +6,16 @@ With SolverOptions(tip_rings=k) a state whose only folded or inverted cells
 are the k layers around the contact line is accepted (solver/guard.py) and
 judged by its global quantities.  This runs the march on three meshes, ring
 ratio q = 1.03, 1.06 (the default) and 1.12, so the cell at the contact
-line is (q - 1) a long on each: growth 'loading' at s = 0, 0.1, 0.3 and 1
-to the equator, and growth 'rolling' at s = 1 and 10 towards 150 deg, all
-on the table's mesh (fine zone to 3.5 R).  It records each march's reach,
+line is (q - 1) a long on each (the published table's mesh,
+PUBLISHED_MESH, at each q): growth 'loading' at s = 0, 0.01, 0.03, 0.1, 0.3
+and 1 to the equator, and growth 'rolling' at s = 1 and 10 towards 150 deg
+(without the band of the table's rolling marches).  It records each march's reach,
 why it stopped, where the exemption was first needed, its energy balance,
 and W/(mu R) and d/R at fixed a/R (loading) or phi (rolling) on the three
 meshes: how far halving the cell moves them, and the order of convergence
-the three imply; and a/R and d/R at fixed W/(mu R), which is what a query
-answers.  At s = 0 it also gives W against JKR's at a/R up to 1.
+the three imply, and the default mesh against the first-order
+extrapolation to a zero cell; and a/R and d/R at fixed W/(mu R), which is
+what a query answers.  At s = 0 it also gives W against JKR's at a/R up to 1.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -28,21 +31,21 @@ from joblib import Parallel, delayed
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from contactst.solver import MeshOptions, SolverOptions, run_march
+from contactst._sweep.grid import PUBLISHED_MESH
+from contactst.solver import SolverOptions, run_march
 from contactst.theory import jkr_contact_radius
 
 Q = (1.03, 1.06, 1.12)
 TIP_RINGS = 2
-R_FINE = 3.5  # the published table's fine zone
-MARCHES = [("loading", 0.0, 90.0), ("loading", 0.1, 90.0), ("loading", 0.3, 90.0),
-           ("loading", 1.0, 90.0), ("rolling", 1.0, 150.0), ("rolling", 10.0, 150.0)]
+MARCHES = [("loading", 0.0, 90.0), ("loading", 0.01, 90.0), ("loading", 0.03, 90.0),
+           ("loading", 0.1, 90.0), ("loading", 0.3, 90.0), ("loading", 1.0, 90.0),
+           ("rolling", 1.0, 150.0), ("rolling", 10.0, 150.0)]
 A_PROBES = (0.1, 0.2, 0.5, 0.7, 0.8, 0.9, 0.95)
 PHI_PROBES = (60.0, 90.0, 100.0, 110.0, 120.0, 130.0, 140.0)
 
 
 def march(growth: str, s: float, phi_max: float, q: float) -> dict:
-    opts = SolverOptions(mesh=MeshOptions(q=q, r_fine=R_FINE), growth=growth,
-                         tip_rings=TIP_RINGS)
+    opts = SolverOptions(mesh=replace(PUBLISHED_MESH, q=q), growth=growth, tip_rings=TIP_RINGS)
     t0 = time.perf_counter()
     r = run_march(s, phi_max, opts)
     wall = time.perf_counter() - t0
@@ -91,9 +94,22 @@ def _at(run: dict, key: str, x: float, by: str) -> float:
     return float(PchipInterpolator(xs[ok], ys[ok])(x))
 
 
+def _extrapolated(v: list[float], name: str, row: dict) -> None:
+    """First-order extrapolation to a zero cell at the contact line: the
+    cell is (q - 1) a long and the three meshes halve it in turn, so
+    2 v(1.03) - v(1.06) from the two finer meshes, and 2 v(1.06) - v(1.12)
+    from the two coarser; how far the default mesh's value lies from the
+    first, and how far the second lies from it (where the error is first
+    order, the two agree)."""
+    fine, coarse = 2.0 * v[0] - v[1], 2.0 * v[1] - v[2]
+    row[f"{name}_default_vs_extrapolated"] = v[1] / fine - 1.0
+    row[f"{name}_extrapolation_spread"] = coarse / fine - 1.0
+
+
 def compare(runs: list[dict]) -> dict:
     """W and d of the three meshes at each probe, relative to the finest,
-    and the observed order of convergence."""
+    the observed order of convergence, and the default mesh against the
+    first-order extrapolation to a zero cell."""
     runs = sorted(runs, key=lambda r: r["q"])
     by, probes = ("a_over_R", A_PROBES) if runs[0]["growth"] == "loading" else \
         ("phi_deg", PHI_PROBES)
@@ -107,25 +123,31 @@ def compare(runs: list[dict]) -> dict:
             row[f"{name}_coarse_vs_fine"] = v[2] / v[0] - 1.0
             ratio = (v[2] - v[1]) / (v[1] - v[0]) if v[1] != v[0] else float("nan")
             row[f"{name}_order"] = float(np.log(ratio) / np.log(2.0)) if ratio > 0 else None
+            _extrapolated(v, name, row)
         # What a query answers: a and d at the finest mesh's W there.
         w = row["W"][0]
         for key, name in (("a_over_R", "a"), ("d_over_R", "d")):
             v = [_at(r, key, w, "W_over_muR") for r in runs]
             row[f"{name}_at_W_default_vs_fine"] = v[1] / v[0] - 1.0
             row[f"{name}_at_W_coarse_vs_fine"] = v[2] / v[0] - 1.0
+            _extrapolated(v, f"{name}_at_W", row)
     return {"growth": runs[0]["growth"], "s": runs[0]["s"], "probes": out}
 
 
 def jkr_departure(runs: list[dict]) -> list[dict]:
-    """W/(mu R) at s = 0 over JKR's at the same a/R, and a/R over JKR's at
-    the same W/(mu R), on each mesh."""
+    """W/(mu R) at s = 0 over JKR's at the same a/R, on each mesh and
+    extrapolated to a zero cell, and a/R over JKR's at the same W/(mu R),
+    on each mesh."""
     rows = {}
     for a in (0.1, 0.2, 0.5, 0.7, 0.9, 0.95, 1.0):
         w_jkr = brentq(lambda w: float(jkr_contact_radius(w)) - a, 1e-9, 100.0)
         w_fe = {f"{r['q']:g}": _at(r, "W_over_muR", a, "a_over_R") for r in runs}
         # and in a at the FE's W: the contact JKR would give for that W
+        w = [w_fe[f"{q:g}"] for q in Q]
         rows[f"{a:g}"] = {"a_over_R": a, "W_jkr": w_jkr,
                           "W_over_jkr": {q: w / w_jkr for q, w in w_fe.items()},
+                          # first order in the cell, from the two finer meshes
+                          "W_over_jkr_extrapolated": (2.0 * w[0] - w[1]) / w_jkr,
                           "a_over_jkr": {q: a / float(jkr_contact_radius(w)) if np.isfinite(w)
                                          else None for q, w in w_fe.items()}}
     return rows
@@ -152,7 +174,7 @@ def main() -> None:
     t0 = time.perf_counter()
     runs = Parallel(n_jobs=args.jobs)(delayed(march)(*j) for j in jobs)
     # keyed by name, so the docs can name what they quote: "loading s=0 q=1.06"
-    result = {"tip_rings": TIP_RINGS, "r_fine": R_FINE, "q": list(Q),
+    result = {"tip_rings": TIP_RINGS, "mesh": PUBLISHED_MESH.as_dict(), "q": list(Q),
               "wall_s": time.perf_counter() - t0,
               "marches": {f"{r['growth']} s={r['s']:g} q={r['q']:g}": r for r in runs},
               "convergence": {}}
