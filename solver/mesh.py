@@ -53,6 +53,13 @@ class MeshOptions:
               while phi grows fast, so one edge of ratio q covers many
               degrees there; the surface cells are then (q - 1)/(q_outer - 1)
               times longer in depth than wide.
+    return_start, return_end: None (the default): q_outer holds from
+              grade_end to the end of the fine zone.  Else the ratio goes
+              back from q_outer to q by the same smooth step between these
+              radii (grade_end <= return_start < return_end): a band of
+              rings.  Why: the band's fine rings are needed only where the
+              contact line goes; past that, cells of ratio 1.01 out to 3.5 R
+              are a third of a march's unknowns.
     """
 
     q: float = 1.06
@@ -64,6 +71,8 @@ class MeshOptions:
     q_outer: float | None = None
     grade_start: float = 0.35
     grade_end: float = 0.9
+    return_start: float | None = None
+    return_end: float | None = None
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -96,6 +105,11 @@ def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
             raise ValueError(f"q_outer must be > 1, got {opts.q_outer}")
         if not 0 < opts.grade_start < opts.grade_end:
             raise ValueError("need 0 < grade_start < grade_end")
+        if (opts.return_start is None) != (opts.return_end is None):
+            raise ValueError("return_start and return_end go together")
+        if opts.return_start is not None and \
+                not opts.grade_end <= opts.return_start < opts.return_end:
+            raise ValueError("need grade_end <= return_start < return_end")
         rho = [opts.r_inner]
         while rho[-1] < opts.r_fine:
             ratio = graded_ratio(opts, rho[-1])
@@ -111,9 +125,18 @@ def ring_radii(opts: MeshOptions, L: float) -> np.ndarray:
 
 
 def graded_ratio(opts: MeshOptions, r: float) -> float:
-    """The ring ratio at radius r: q, rising to q_outer by a smooth step in ln r."""
-    w = np.clip(np.log(r / opts.grade_start) / np.log(opts.grade_end / opts.grade_start), 0.0, 1.0)
-    return float(opts.q + (opts.q_outer - opts.q) * w * w * (3 - 2 * w))
+    """The ring ratio at radius r: q, rising to q_outer by a smooth step in
+    ln r (and back to q, with return_start)."""
+    step = _smooth_step(r, opts.grade_start, opts.grade_end)
+    if opts.return_start is not None:
+        step -= _smooth_step(r, opts.return_start, opts.return_end)
+    return float(opts.q + (opts.q_outer - opts.q) * step)
+
+
+def _smooth_step(r: float, start: float, end: float) -> float:
+    """0 below start, 1 above end, and C1 between, in ln r."""
+    w = np.clip(np.log(r / start) / np.log(end / start), 0.0, 1.0)
+    return float(w * w * (3 - 2 * w))
 
 
 def surface_angles(opts: MeshOptions) -> np.ndarray:

@@ -30,3 +30,29 @@ def test_default_domain_radius_grows_with_s():
 def test_bad_mesh_options_are_refused(bad):
     with pytest.raises(ValueError):
         graded_halfspace(MeshOptions(**bad), 0.0)
+
+
+def test_a_band_returns_to_q_past_its_end_and_keeps_its_rings_before():
+    band = MeshOptions(q=1.06, r_fine=3.5, q_outer=1.01, grade_start=1.3, grade_end=1.7)
+    back = MeshOptions(q=1.06, r_fine=3.5, q_outer=1.01, grade_start=1.3, grade_end=1.7,
+                       return_start=1.9, return_end=2.3)
+    L = band.resolved_domain_radius(0.0)
+    rb, rr = ring_radii(band, L), ring_radii(back, L)
+    # the same rings out to return_start: a march bonds the same surface nodes
+    inside = rb[rb <= 1.9]
+    np.testing.assert_array_equal(rr[:inside.size], inside)
+    ratio = rr[1:] / rr[:-1]
+    between = (rr[:-1] > 1.7) & (rr[:-1] < 1.9)
+    np.testing.assert_allclose(ratio[between], 1.01, rtol=1e-12)
+    past = (rr[:-1] >= 2.3) & (rr[1:] <= 3.5)
+    np.testing.assert_allclose(ratio[past], 1.06, rtol=1e-12)
+    assert np.all(np.abs(np.diff(ratio[(rr[:-1] > 1.9) & (rr[:-1] < 2.3)])) < 0.02)
+    assert rr.size < rb.size - 40
+
+
+@pytest.mark.parametrize("bad", [dict(return_start=1.9), dict(return_start=1.5, return_end=2.0),
+                                 dict(return_start=2.3, return_end=1.9)])
+def test_bad_band_returns_are_refused(bad):
+    opts = MeshOptions(q_outer=1.01, grade_start=1.3, grade_end=1.7, **bad)
+    with pytest.raises(ValueError):
+        ring_radii(opts, 200.0)
