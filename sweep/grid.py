@@ -328,10 +328,16 @@ PUBLISHED_PHI_MAX = PHI_MAX_CEILING_DEG
 # wedge still 36-48 deg open; a finer band (1.0075) moves W/(mu R) and d/R
 # by less than 0.3% as far as both reach (band_table.py; results
 # band-low-s.json for s = 2-5, band-table.json above).
+# Past the farthest contact line (1.77 R, s = 100 at 162 deg) the ratio goes
+# back to q between 1.9 and 2.3 R: rings of 1.01 out to the end of the fine
+# zone were a quarter of a band march's unknowns, and without them the
+# marches take 0.62-0.82 of the time, reach as far and move W/(mu R) and
+# d/R by at most 1.5e-6 (research/mesh_economy/band_return.py).
 # The query reads the band's marches across s in the coordinates of
 # query/interpolant.py (in (u, v) itself a march at s = 35 was 2.5% off in
 # d from the others without s = 30; research/s_interp/).
-BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7}
+BAND = {"q_outer": 1.01, "grade_start": 1.3, "grade_end": 1.7,
+        "return_start": 1.9, "return_end": 2.3}
 BAND_TIP_RINGS = 2
 PUBLISHED_BAND_FROM_S = AUTO_ROLLING_FROM_S
 

@@ -52,7 +52,8 @@ def describe(spec: SweepSpec, preset: str, output, jobs: int, backend: str,
               f"({len(spec.seam_points())} march(es))")),
         *([f"  band: from s = {spec.band_from_s:g} up the rolling marches on rings graded to "
            f"ratio {BAND['q_outer']:g} between {BAND['grade_start']:g} and "
-           f"{BAND['grade_end']:g} R, the contact line's {BAND_TIP_RINGS} cell layers exempt "
+           f"{BAND['grade_end']:g} R and back to q between {BAND['return_start']:g} and "
+           f"{BAND['return_end']:g} R, the contact line's {BAND_TIP_RINGS} cell layers exempt "
            "from the fold guard"]
           if spec.band_from_s is not None else []),
         *([f"  under load: every contact size's fixed-contact curve pulled into tension at up to "

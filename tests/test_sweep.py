@@ -507,8 +507,9 @@ def test_the_band_is_for_the_rolling_marches_from_its_s_up():
     spec = preset("published")
     assert spec.band_from_s == PUBLISHED_BAND_FROM_S
     on = spec.solver_for("marches", PUBLISHED_BAND_FROM_S)
-    assert (on.mesh.q_outer, on.mesh.grade_start, on.mesh.grade_end) == \
-        (BAND["q_outer"], BAND["grade_start"], BAND["grade_end"])
+    assert (on.mesh.q_outer, on.mesh.grade_start, on.mesh.grade_end, on.mesh.return_start,
+            on.mesh.return_end) == (BAND["q_outer"], BAND["grade_start"], BAND["grade_end"],
+                                    BAND["return_start"], BAND["return_end"])
     assert on.growth == "rolling" and on.tip_rings == BAND_TIP_RINGS
     held = spec.solver_for("holdout", 70.0)
     assert held.mesh.q_outer == BAND["q_outer"]
