@@ -14,7 +14,9 @@ does.)
 
 Prints unknowns, contact sizes, Newton iterations, LU factorisations, wall
 time, seconds per factorisation / back-substitution / tangent assembly /
-residual, and the top of a cProfile of the run; --out also stores a/R, d/R,
+residual, the seconds of each phase of the march (loading to the next
+touch, bonding, unloading, the energy check's samples, rolling), and the
+top of a cProfile of the run; --out also stores a/R, d/R,
 G, Gamma per contact size.  --repeat N runs the march N times more without
 the profiler and reports their wall times and median (the profiler adds
 about a tenth, and a shared machine's speed moves by more between runs).
@@ -35,7 +37,8 @@ from dataclasses import replace
 import numpy as np
 
 from contactst._sweep.grid import PUBLISHED_MESH
-from contactst.solver import MeshOptions, SolverOptions, linalg, run_march
+from contactst.solver import (MeshOptions, SolverOptions, equilibrium, linalg, loading, rolling,
+                              run_march)
 from contactst.solver.bulk import Bulk
 from contactst.solver.equilibrium import _MarchPattern
 from contactst.solver.gel import Gel
@@ -52,6 +55,43 @@ def stat_of(stats: pstats.Stats, *funcs):
             cc, nc, tt, ct, callers = stats.stats[key]
             n_tot, t_tot = n_tot + nc, t_tot + ct
     return n_tot, t_tot
+
+
+def _key(fn):
+    code = fn.__code__
+    return (code.co_filename, code.co_firstlineno, code.co_name)
+
+
+def called_from(stats: pstats.Stats, fn, caller) -> float:
+    """Cumulative seconds of fn in its calls from caller."""
+    entry = stats.stats.get(_key(fn))
+    if entry is None:
+        return 0.0
+    return float(entry[4].get(_key(caller), (0, 0, 0.0, 0.0))[3])
+
+
+def march_phases(stats: pstats.Stats, wall: float) -> dict:
+    """Seconds of each phase of a march, from the profile.  A loading march
+    bonds node after node: it loads until the next node touches, takes the
+    fixed-contact tangent of the new contact set, unloads to P = 0 (the
+    recorded state) and, at every energy_check_every-th size, solves the
+    unloading curve's interior samples; a rolling march rolls the contact
+    line between bonded sets."""
+    unloading = called_from(stats, loading._unloading_curve, loading.run_loading_march)
+    unload = called_from(stats, loading._unload, loading._unloading_curve)
+    phases = {
+        "loading to the next touch": called_from(stats, loading._next_touch,
+                                                 loading.run_loading_march),
+        "fixed-contact tangent after each bond": called_from(
+            stats, equilibrium.fixed_contact_tangent, loading.run_loading_march),
+        "unloading to P = 0": unload,
+        "the energy check's unloading samples": unloading - unload,
+        "tension curves": called_from(stats, loading._tension_curve, loading.run_loading_march),
+        "rolling": called_from(stats, rolling._roll, rolling.run_rolling_march),
+    }
+    phases = {k: round(v, 2) for k, v in phases.items() if round(v, 2) > 0}
+    phases["the rest"] = round(wall - sum(phases.values()), 2)
+    return phases
 
 
 def main() -> None:
@@ -129,6 +169,7 @@ def main() -> None:
         n, t = stat_of(st, *funcs)
         report[label] = {"calls": n, "total_s": round(t, 2),
                          "per_call_ms": round(1e3 * t / n, 2) if n else None}
+    report["march_phases_s"] = march_phases(st, wall)
     print(json.dumps(report, indent=2))
     # The results themselves, so that a later run (another back end, another
     # optimisation) can be checked against this one.
