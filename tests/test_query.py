@@ -569,14 +569,20 @@ def test_shipped_grid_file_is_current_and_read_without_building(table, interp, m
     assert shipped is not None, "data/contactst-table.grid.npz is stale or missing: make query-grid"
     for k in shipped.__dataclass_fields__:
         # to round-off of the array's scale: the build's last digits follow
-        # the numpy/scipy release (8e-13 of entries of order 1 seen between two)
+        # the numpy/scipy release (8e-13 of entries of order 1 seen between
+        # two) and, it seems, the BLAS kernels the CPU selects (the RBF solve
+        # is ill-conditioned).  An array stored in single precision may then
+        # differ in its last bit wherever the build's value sits near a
+        # rounding boundary (a tenth of the corrections' entries, seen
+        # between two installs of the same releases).
         ref = np.asarray(getattr(shipped, k))
         if ref.dtype.kind in "US":  # the further parameter's name
             assert str(getattr(interp.grid, k)) == str(ref), k
             continue
         scale = np.max(np.abs(ref[np.isfinite(ref)])) if np.isfinite(ref).any() else 0.0
+        last_bit = 2 * np.finfo(ref.dtype).eps if ref.dtype.kind == "f" else 0.0
         np.testing.assert_allclose(getattr(interp.grid, k), ref, rtol=1e-12,
-                                   atol=1e-10 * scale, err_msg=k)
+                                   atol=max(1e-10, last_bit) * scale, err_msg=k)
 
     def must_not_build(*a, **k):
         raise AssertionError("the grid was built although the table's grid file matches")
