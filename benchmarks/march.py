@@ -45,21 +45,21 @@ from contactst.solver.gel import Gel
 from contactst.solver.surface import Surface
 
 
+def _key(fn):
+    """A function's key in pstats.Stats.stats."""
+    code = fn.__code__
+    return (code.co_filename, code.co_firstlineno, code.co_name)
+
+
 def stat_of(stats: pstats.Stats, *funcs):
     """Calls and cumulative seconds of the given functions, summed."""
     n_tot, t_tot = 0, 0.0
     for fn in funcs:
-        code = fn.__code__
-        key = (code.co_filename, code.co_firstlineno, code.co_name)
+        key = _key(fn)
         if key in stats.stats:
             cc, nc, tt, ct, callers = stats.stats[key]
             n_tot, t_tot = n_tot + nc, t_tot + ct
     return n_tot, t_tot
-
-
-def _key(fn):
-    code = fn.__code__
-    return (code.co_filename, code.co_firstlineno, code.co_name)
 
 
 def called_from(stats: pstats.Stats, fn, caller) -> float:

@@ -94,14 +94,18 @@ def _at(run: dict, key: str, x: float, by: str) -> float:
     return float(PchipInterpolator(xs[ok], ys[ok])(x))
 
 
+def first_order(finer: float, coarser: float) -> float:
+    """The first-order extrapolation to a zero cell at the contact line from
+    two meshes whose cells there, (q - 1) a long, differ by a factor 2."""
+    return 2.0 * finer - coarser
+
+
 def _extrapolated(v: list[float], name: str, row: dict) -> None:
-    """First-order extrapolation to a zero cell at the contact line: the
-    cell is (q - 1) a long and the three meshes halve it in turn, so
-    2 v(1.03) - v(1.06) from the two finer meshes, and 2 v(1.06) - v(1.12)
-    from the two coarser; how far the default mesh's value lies from the
-    first, and how far the second lies from it (where the error is first
-    order, the two agree)."""
-    fine, coarse = 2.0 * v[0] - v[1], 2.0 * v[1] - v[2]
+    """The three meshes halve the cell in turn: first_order from the two
+    finer meshes and from the two coarser; how far the default mesh's value
+    lies from the first, and how far the second lies from it (where the
+    error is first order, the two agree)."""
+    fine, coarse = first_order(v[0], v[1]), first_order(v[1], v[2])
     row[f"{name}_default_vs_extrapolated"] = v[1] / fine - 1.0
     row[f"{name}_extrapolation_spread"] = coarse / fine - 1.0
 
@@ -146,8 +150,8 @@ def jkr_departure(runs: list[dict]) -> list[dict]:
         w = [w_fe[f"{q:g}"] for q in Q]
         rows[f"{a:g}"] = {"a_over_R": a, "W_jkr": w_jkr,
                           "W_over_jkr": {q: w / w_jkr for q, w in w_fe.items()},
-                          # first order in the cell, from the two finer meshes
-                          "W_over_jkr_extrapolated": (2.0 * w[0] - w[1]) / w_jkr,
+                          # from the two finer meshes
+                          "W_over_jkr_extrapolated": first_order(w[0], w[1]) / w_jkr,
                           "a_over_jkr": {q: a / float(jkr_contact_radius(w)) if np.isfinite(w)
                                          else None for q, w in w_fe.items()}}
     return rows
