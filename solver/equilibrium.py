@@ -218,12 +218,7 @@ class BorderedLU:
 
     def __init__(self, gel: Gel, bonds: BondedSet, x: np.ndarray,
                  linear: LinearContext | None = None):
-        self.bonds = bonds
-        self.version = bonds.version
-        self.n_bonded = bonds.nodes.size
-        self.delta = np.nan  # the depth of the state it was factorised at, where known
-        self.fresh = True  # a factorisation of its own (not carried across a bond)
-        self._z2 = None
+        self._hold(bonds, fresh=True, delta=np.nan)
         try:
             if linear is None:
                 self.lu = Factorization((bonds.Tt @ gel.tangent(x) @ bonds.T).tocsr())
@@ -233,6 +228,17 @@ class BorderedLU:
                 self._z2 = self.lu.solve(self._e(), PATH_RTOL)
         except LinearSolveError as err:
             raise ConvergenceError(f"tangent: {err}") from err
+
+    def _hold(self, bonds: BondedSet, *, fresh: bool, delta: float) -> None:
+        """What a factorisation records besides itself: the bonded set it is
+        for, whether it is its own (fresh) or carried across a bond, and the
+        depth of the state it was made at (NaN where not known)."""
+        self.bonds = bonds
+        self.version = bonds.version
+        self.n_bonded = bonds.nodes.size
+        self.delta = delta
+        self.fresh = fresh
+        self._z2 = None
 
     def carried(self, linear: LinearContext | None) -> "BorderedLU | None":
         """This factorisation carried to its bonded set's newly bonded
@@ -253,9 +259,8 @@ class BorderedLU:
             update = BondUpdate(self.lu.fact.A, self.lu.fact, r[r >= 0], z[z >= 0], pattern.D)
         except LinearSolveError:
             return None
-        lu = object.__new__(BorderedLU)
-        lu.bonds, lu.version, lu.n_bonded = bonds, bonds.version, bonds.nodes.size
-        lu.delta, lu.fresh, lu._z2 = self.delta, False, None
+        lu = object.__new__(BorderedLU)  # not factorised: __init__ would
+        lu._hold(bonds, fresh=False, delta=self.delta)
         lu.lu = _Embedded(update, g[bonds.free], pattern.n)
         return lu
 
